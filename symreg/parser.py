@@ -1,0 +1,346 @@
+"""Reading ``.srg`` files (DSL.md) into a ``World``: lark's LALR parser, then semantic checks.
+
+Every error is a ``SpecError`` at file:line:column; names are checked against declarations
+with the nearest declared name as a suggestion. Warnings (a proposition labelling no region)
+are returned, not printed: the library never writes to the terminal.
+"""
+
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass, field
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+
+import lark
+from lark import Token, Tree
+
+from .automaton import TaskAutomaton, TaskError, translate
+from .errors import SpecError
+from .model import CLOSED, OPEN, Door, Edge, Environment, Pattern, Region, World
+
+TERMINAL_WORDS = {"NAME": "a name", "INT": "an integer", "NUMBER": "a number",
+                  "STRING": 'a quoted formula ("...")', "_NL": "end of line", "$END": "end of file"}
+
+
+def _grammar_text() -> str:
+    """The installed copy of grammar/srg.lark, or the source tree's when run from a checkout."""
+    try:
+        return resources.files("symreg.grammar").joinpath("srg.lark").read_text()
+    except ModuleNotFoundError:
+        return (Path(__file__).resolve().parent.parent / "grammar" / "srg.lark").read_text()
+
+
+@lru_cache(maxsize=1)
+def _parser() -> lark.Lark:
+    return lark.Lark(_grammar_text(), parser="lalr", lexer="contextual", propagate_positions=True)
+
+
+@dataclass
+class Spec:
+    """A parsed world with its task automaton and the warnings found on the way."""
+
+    world: World
+    automaton: TaskAutomaton
+    path: str
+    warnings: list[SpecError] = field(default_factory=list)
+
+    def summary(self) -> dict:
+        """Sizes of the world and its task (``symreg check``)."""
+        w = self.world
+        return {"world": w.name, "regions": len(w.regions), "edges": len(w.edges),
+                "doors": len(w.doors), "patterns": len(w.patterns),
+                "task": w.task, "task_class": "guarantee", "dfa_states": self.automaton.num_states,
+                "knowledge_bits": sum(1 + (len(f.domain) - 1).bit_length() for f in w.facts),
+                "environments": w.environment_count, "named_environments": len(w.environments)}
+
+
+def load(path: str | Path) -> Spec:
+    """Read and check one ``.srg`` file."""
+    path = Path(path)
+    try:
+        data = path.read_bytes()
+    except OSError as error:
+        raise SpecError(f"cannot read the file: {error.strerror}", str(path), 1, 1) from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as error:
+        line = data[:error.start].count(b"\n") + 1
+        column = error.start - (data.rfind(b"\n", 0, error.start) + 1) + 1
+        raise SpecError("the file is not valid UTF-8 text", str(path), line, column) from None
+    return parse(text, str(path), default_name=path.stem)
+
+
+def parse(text: str, path: str = "<string>", default_name: str = "world") -> Spec:
+    """Parse ``.srg`` text; ``path`` is only used in messages."""
+    return _Builder(text, path, default_name).build()
+
+
+class _Builder:
+    def __init__(self, text: str, path: str, default_name: str):
+        self.text, self.path, self.default_name = text, path, default_name
+        self.lines = text.split("\n")
+
+    # ----- errors ----------------------------------------------------------------------------
+    def error(self, message: str, line: int, column: int) -> SpecError:
+        source = self.lines[line - 1] if 0 < line <= len(self.lines) else ""
+        return SpecError(message, self.path, line, column, source)
+
+    def at(self, token: Token, message: str) -> SpecError:
+        return self.error(message, token.line, token.column)
+
+    def undeclared(self, token: Token, what: str, declared) -> SpecError:
+        close = difflib.get_close_matches(str(token), list(declared), n=1)
+        hint = f"; did you mean `{close[0]}`?" if close else ""
+        return self.at(token, f"{what} `{token}` is not declared{hint}")
+
+    def syntax_error(self, error: lark.exceptions.LarkError) -> SpecError:
+        if "\0" in self.text:
+            offset = self.text.index("\0")
+            line = self.text.count("\n", 0, offset) + 1
+            return self.error("the file contains a NUL character", line,
+                              offset - (self.text.rfind("\n", 0, offset) + 1) + 1)
+        if isinstance(error, lark.UnexpectedCharacters):
+            char = self.text[error.pos_in_stream]
+            shown = repr(char) if not char.isprintable() else f"`{char}`"
+            return self.error(f"unexpected character {shown}", error.line, error.column)
+        if isinstance(error, lark.UnexpectedToken):
+            token = error.token
+            expected = sorted({self.word(t) for t in error.expected if t not in ("COMMENT", "WS")})
+            found = "end of file" if token.type == "$END" else (
+                "end of line" if token.type == "_NL" else f"`{token}`")
+            if token.type == "$END":
+                line, column = len(self.lines), len(self.lines[-1]) + 1
+            else:
+                line, column = token.line, token.column
+            return self.error(f"expected {_one_of(expected)}, found {found}", line, column)
+        return self.error(f"cannot parse the file: {error}", 1, 1)
+
+    @staticmethod
+    def word(terminal: str) -> str:
+        if terminal in TERMINAL_WORDS:
+            return TERMINAL_WORDS[terminal]
+        pattern = _parser().get_terminal(terminal).pattern
+        return f"`{pattern.value}`" if pattern.type == "str" else terminal.lower()
+
+    # ----- building ----------------------------------------------------------------------------
+    def build(self) -> Spec:
+        try:
+            tree = _parser().parse(self.text if self.text.endswith("\n") else self.text + "\n")
+        except lark.exceptions.LarkError as error:
+            raise self.syntax_error(error) from None
+        by_kind: dict[str, list[Tree]] = {}
+        for stmt in tree.children:
+            by_kind.setdefault(stmt.data, []).append(stmt)
+        name = self.single(by_kind, "world", "`world`", required=False)
+        regions = self.regions(by_kind.get("region", []))
+        start = self.single(by_kind, "start_region", "`start`", required=True)
+        start_name = self.region_ref(start.children[1], regions)
+        edges, door_lines = self.passages(by_kind, regions)
+        doors = self.doors(door_lines, regions)
+        self.check_namespace(by_kind, regions, doors)
+        patterns = self.patterns(by_kind.get("successors", []), regions, edges)
+        task_stmt = self.single(by_kind, "task", "`task`", required=True)
+        task_token = task_stmt.children[1]
+        automaton = self.automaton(task_token)
+        world_doors = tuple(Door(d, frozenset(seen)) for d, (_, seen) in doors.items())
+        world = World(str(name.children[1]) if name else self.default_name,
+                      tuple(regions.values()), start_name, tuple(edges.values()), world_doors,
+                      tuple(patterns.values()), str(task_token)[1:-1], ())
+        environments = self.environments(by_kind.get("environment", []), world)
+        world = World(world.name, world.regions, world.start, world.edges, world.doors,
+                      world.patterns, world.task, environments)
+        return Spec(world, automaton, self.path, self.task_warnings(task_token, automaton, world))
+
+    def single(self, by_kind, kind: str, what: str, required: bool) -> Tree | None:
+        stmts = by_kind.get(kind, [])
+        if len(stmts) > 1:
+            first = stmts[0].children[0]
+            raise self.at(stmts[1].children[0],
+                          f"{what} is given twice (first at line {first.line})")
+        if required and not stmts:
+            raise self.error(f"{what} is missing; every world needs exactly one", 1, 1)
+        return stmts[0] if stmts else None
+
+    def regions(self, stmts: list[Tree]) -> dict[str, Region]:
+        regions: dict[str, Region] = {}
+        for stmt in stmts:
+            names, labels, at = stmt.children[1], stmt.children[3], stmt.children[4]
+            label_set = frozenset(str(t) for t in labels.children[::2]) if labels else frozenset()
+            point = (float(at.children[2]), float(at.children[4])) if at else None
+            for token in names.children[::2]:
+                if token in regions:
+                    raise self.at(token, f"region `{token}` is declared twice")
+                regions[str(token)] = Region(str(token), label_set, point)
+        return regions
+
+    def region_ref(self, token: Token, regions) -> str:
+        if token not in regions:
+            raise self.undeclared(token, "region", regions)
+        return str(token)
+
+    def cost(self, stmt: Tree, cost: Tree | None, anchor: Token) -> int:
+        if cost is None:
+            raise self.at(anchor, "this passage has no cost; add `cost N` with N a non-negative integer")
+        token = cost.children[1]
+        text = str(token)
+        if not text.lstrip("+").isdigit():
+            kind = "negative" if text.startswith("-") else "not an integer"
+            raise self.at(token, f"cost `{text}` is {kind}; costs are non-negative integers")
+        return int(text)
+
+    def passages(self, by_kind, regions) -> tuple[dict[tuple[str, str], Edge], list]:
+        """All edges in file order (door edges included), keyed by (source, target)."""
+        edges: dict[tuple[str, str], Edge] = {}
+        where: dict[tuple[str, str], int] = {}
+        door_lines = []
+        stmts = sorted(by_kind.get("edge", []) + by_kind.get("door", []),
+                       key=lambda s: s.children[0].line)
+        for stmt in stmts:
+            if stmt.data == "edge":
+                _, a, arrow, b, cost = stmt.children
+                door = None
+            else:
+                _, door, _, a, arrow, b, cost, seen = stmt.children
+                door_lines.append((door, seen))
+            source, target = self.region_ref(a, regions), self.region_ref(b, regions)
+            weight = self.cost(stmt, cost, b)
+            pairs = [(source, target)]
+            if arrow.children[0].type == "TWOWAY":
+                pairs.append((target, source))
+            for pair in pairs:
+                if pair in edges:
+                    raise self.at(a, f"the passage {pair[0]} -> {pair[1]} is declared twice "
+                                     f"(first at line {where[pair]})")
+                where[pair] = a.line
+                edges[pair] = Edge(pair[0], pair[1], weight, None if door is None else str(door))
+        return edges, door_lines
+
+    def doors(self, door_lines, regions) -> dict[str, tuple[Token, set[str]]]:
+        doors: dict[str, tuple[Token, set[str]]] = {}
+        for token, seen in door_lines:
+            _, extra = doors.setdefault(str(token), (token, set()))
+            if seen is not None:
+                extra.update(self.region_ref(t, regions) for t in seen.children[2].children[::2])
+        return doors
+
+    def check_namespace(self, by_kind, regions, doors) -> None:
+        """Regions and doors share one namespace; environment names must differ among themselves.
+
+        DSL.md puts environments in that namespace too, but its own example names an
+        environment after its door (`wall`); environments are only named on the command line,
+        where no ambiguity arises, so the example stays valid.
+        """
+        for name, (token, _) in doors.items():
+            if name in regions:
+                raise self.at(token, f"`{name}` names both a region and a door")
+        seen: dict[str, Token] = {}
+        for stmt in by_kind.get("environment", []):
+            token = stmt.children[1]
+            if token in seen:
+                raise self.at(token, f"environment `{token}` is declared twice "
+                                     f"(first at line {seen[token].line})")
+            seen[str(token)] = token
+
+    def option(self, tree: Tree, regions) -> frozenset[str]:
+        names = tree.children[1]
+        return frozenset(self.region_ref(t, regions) for t in names.children[::2]) if names else frozenset()
+
+    def patterns(self, stmts, regions, edges) -> dict[str, Pattern]:
+        patterns: dict[str, Pattern] = {}
+        for stmt in stmts:
+            token = stmt.children[1]
+            region = self.region_ref(token, regions)
+            if region in patterns:
+                raise self.at(token, f"region `{region}` has two `successors` statements")
+            out = [e for e in edges.values() if e.source == region]
+            gated = [e for e in out if e.door is not None]
+            if gated:
+                raise self.at(token, f"`{region}` has successor patterns, so its passage to "
+                                     f"{gated[0].target} cannot also be a door")
+            options = []
+            for tree in stmt.children[3::2]:
+                option = self.option(tree, regions)
+                for t in (tree.children[1].children[::2] if tree.children[1] else []):
+                    if (region, str(t)) not in edges:
+                        raise self.at(t, f"the pattern names `{t}`, but there is no edge "
+                                         f"{region} -> {t} to give its cost")
+                options.append(option)
+            used = frozenset().union(*options)
+            for e in out:
+                if e.target not in used:
+                    raise self.at(token, f"the passage {region} -> {e.target} is in none of "
+                                         f"`{region}`'s successor sets, so it could never be used")
+            patterns[region] = Pattern(region, tuple(options))
+        return patterns
+
+    def automaton(self, token: Token) -> TaskAutomaton:
+        try:
+            return translate(str(token)[1:-1])
+        except TaskError as error:
+            raise self.error(error.message, token.line, token.column + 1 + error.offset) from None
+
+    def task_warnings(self, token: Token, automaton: TaskAutomaton, world: World) -> list[SpecError]:
+        labels = set().union(*(r.labels for r in world.regions))
+        return [self.error(f"the proposition `{ap}` labels no region", token.line,
+                           token.column + 1 + max(str(token).find(ap) - 1, 0))
+                for ap in automaton.aps if ap not in labels]
+
+    def environments(self, stmts, world: World) -> tuple[Environment, ...]:
+        result = []
+        facts = world.fact_index
+        for stmt in stmts:
+            name, default = stmt.children[1], stmt.children[2]
+            values: dict[int, int] = {}
+            if default is not None:
+                fill = OPEN if default.children[1].children[0].type == "OPEN" else CLOSED
+                values = {i: fill for i, f in enumerate(world.facts) if f.kind == "door"}
+            assigned: set[str] = set()
+            for a in stmt.children[4:-1]:
+                if not isinstance(a, Tree):
+                    continue
+                token = a.children[0]
+                if token not in facts:
+                    raise self.undeclared(token, "door or pattern region", facts)
+                if token in assigned:
+                    raise self.at(token, f"`{token}` is given twice in environment `{name}`")
+                assigned.add(str(token))
+                i = facts[token]
+                values[i] = self.fact_value(a, world, i)
+            missing = [f.name for i, f in enumerate(world.facts) if i not in values]
+            if missing:
+                raise self.at(name, f"environment `{name}` leaves {_and(missing)} unset")
+            result.append(Environment(str(name), tuple(values[i] for i in range(len(world.facts)))))
+        return tuple(result)
+
+    def fact_value(self, a: Tree, world: World, i: int) -> int:
+        fact, token = world.facts[i], a.children[0]
+        if a.data == "door_assignment":
+            if fact.kind != "door":
+                raise self.at(token, f"`{token}` is a pattern region; give its pattern as "
+                                     "`= N` or `= {...}`")
+            return OPEN if a.children[1].children[0].type == "OPEN" else CLOSED
+        if fact.kind != "pattern":
+            raise self.at(token, f"`{token}` is a door; give it as `open` or `closed`")
+        options = next(p.options for p in world.patterns if p.region == fact.name)
+        if a.data == "pattern_index":
+            index = int(a.children[2])
+            if not 1 <= index <= len(options):
+                raise self.at(a.children[2], f"`{token}` has {len(options)} successor sets; "
+                                             f"pattern {index} does not exist")
+            return index - 1
+        option = self.option(a.children[2], world.region_index)
+        if option not in options:
+            raise self.at(a.children[2], f"{{{', '.join(sorted(option))}}} is not one of "
+                                         f"`{token}`'s successor sets")
+        return options.index(option)
+
+
+def _and(items: list[str]) -> str:
+    quoted = [f"`{i}`" for i in items]
+    return quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + " and " + quoted[-1]
+
+
+def _one_of(items: list[str]) -> str:
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " or " + items[-1]
