@@ -9,6 +9,8 @@ import sys
 from . import __version__
 from .errors import SymregError
 from .parser import load
+from .report import format_comparison, format_run, format_solution
+from .solve import ENGINES, METHODS, compare, simulate, solve
 
 EXIT_OK, EXIT_UNWINNABLE, EXIT_ERROR = 0, 1, 2
 
@@ -51,6 +53,48 @@ def _dfa(args) -> int:
     return EXIT_OK
 
 
+def _solve(args) -> int:
+    solution = solve(_load(args.spec), args.method, args.engine, args.backend)
+    if args.json:
+        print(json.dumps(solution.to_json(), indent=2))
+    else:
+        print(format_solution(solution))
+    return EXIT_OK if solution.winnable else EXIT_UNWINNABLE
+
+
+def _simulate(args) -> int:
+    solution, run = simulate(_load(args.spec), args.env, args.method, args.engine, args.backend)
+    if run is None:
+        print(format_solution(solution), file=sys.stderr)
+        return EXIT_UNWINNABLE
+    if args.json:
+        print(json.dumps(run.to_json(), indent=2))
+    else:
+        print(format_run(run))
+    return EXIT_OK
+
+
+def _compare(args) -> int:
+    spec = _load(args.spec)
+    rows = compare(spec, engine=args.engine, backend=args.backend)
+    if args.json:
+        print(json.dumps([r.to_json() for r in rows], indent=2))
+    else:
+        print(format_comparison(rows))
+    return EXIT_OK if rows[0].solution.winnable else EXIT_UNWINNABLE
+
+
+def _engine_options(p: argparse.ArgumentParser, method: bool = True) -> None:
+    if method:
+        p.add_argument("--method", choices=METHODS, default="exact",
+                       help="exact: minimum regret (default); paper: the paper's Algorithm 1; "
+                            "worst-case: min-max cost; optimistic: unknown doors assumed open")
+    p.add_argument("--engine", choices=ENGINES, default="symbolic")
+    p.add_argument("--backend", choices=("cudd", "autoref"), default="cudd",
+                   help="BDD package of the symbolic engine")
+    p.add_argument("--json", action="store_true", help="print JSON")
+
+
 def _arguments() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="symreg", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"symreg {__version__}")
@@ -64,4 +108,20 @@ def _arguments() -> argparse.ArgumentParser:
     p = sub.add_parser("dfa", help="print the task's automaton (HOA)")
     p.add_argument("spec", metavar="SPEC")
     p.set_defaults(run=_dfa)
+
+    p = sub.add_parser("solve", help="synthesize a strategy; report its exact regret and costs")
+    p.add_argument("spec", metavar="SPEC")
+    _engine_options(p)
+    p.set_defaults(run=_solve)
+
+    p = sub.add_parser("simulate", help="run the strategy in one named environment")
+    p.add_argument("spec", metavar="SPEC")
+    p.add_argument("--env", required=True, metavar="NAME", help="a named environment of the spec")
+    _engine_options(p)
+    p.set_defaults(run=_simulate)
+
+    p = sub.add_parser("compare", help="all methods side by side")
+    p.add_argument("spec", metavar="SPEC")
+    _engine_options(p, method=False)
+    p.set_defaults(run=_compare)
     return parser

@@ -207,7 +207,7 @@ class _Builder:
             source, target = self.region_ref(a, regions), self.region_ref(b, regions)
             weight = self.cost(stmt, cost, b)
             pairs = [(source, target)]
-            if arrow.children[0].type == "TWOWAY":
+            if arrow.children[0].type == "TWOWAY" and target != source:  # a <-> a is one loop
                 pairs.append((target, source))
             for pair in pairs:
                 if pair in edges:

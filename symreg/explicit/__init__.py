@@ -1,0 +1,109 @@
+"""The explicit reference engine: every method on the reachable arena, in plain Python.
+
+It is the ground truth the symbolic engine is tested against and works end to end on small
+worlds; its cost grows with the number of knowledge sets, so it is not meant to scale.
+"""
+
+from __future__ import annotations
+
+import time
+from itertools import islice
+from typing import Optional
+
+from ..model import CLOSED
+from ..parser import Spec
+from ..result import Run, Solution
+from .arena import Arena, Vertex
+from .evaluate import BestResponse, evaluate, simulate
+from .methods import exact, optimistic, worst_case
+from .paper import algorithm1
+
+
+class TableStrategy:
+    """A positional strategy as a table vertex -> next region (None: stop)."""
+
+    def __init__(self, table: dict[Vertex, Optional[str]]):
+        self.table = table
+
+    def choose(self, v: Vertex) -> Optional[str]:
+        return self.table.get(v)
+
+
+class ExplicitEngine:
+    name = "explicit"
+
+    def __init__(self, spec: Spec):
+        start = time.perf_counter()
+        self.spec, self.world = spec, spec.world
+        self.arena = Arena(spec.world, spec.automaton)
+        self.best = BestResponse(self.arena)
+        self.build_seconds = time.perf_counter() - start
+
+    @property
+    def winnable(self) -> bool:
+        return all(v in self.arena.winning for v in self.arena.initial)
+
+    def solve(self, method: str) -> Solution:
+        start = time.perf_counter()
+        stats = {"arena_vertices": len(self.arena.moves)}
+        claimed = None
+        if not self.winnable:
+            return Solution(self.world.name, method, self.name, False, None, None,
+                            reason=self.unwinnable_reason(),
+                            seconds=time.perf_counter() - start + self.build_seconds, stats=stats)
+        if method == "exact":
+            table, _ = exact(self.arena, self.best)
+        elif method == "worst-case":
+            table, _ = worst_case(self.arena)
+        elif method == "optimistic":
+            table = optimistic(self.arena)
+        elif method == "paper":
+            result = algorithm1(self.arena)
+            table, claimed = result.table, result.claimed_regret
+            stats.update(iterations=result.iterations, converged=result.converged)
+        else:
+            raise ValueError(f"unknown method {method!r}")
+        strategy = TableStrategy(table)
+        evaluation = evaluate(self.arena, self.best, strategy.choose)
+        seconds = time.perf_counter() - start + self.build_seconds
+        return Solution(self.world.name, method, self.name, True, evaluation, strategy,
+                        claimed, None, seconds, stats)
+
+    def run(self, strategy, actual: tuple[int, ...], name: str = "") -> Run:
+        return simulate(self.arena, strategy.choose, actual, name)
+
+    def unwinnable_reason(self) -> str:
+        """An environment where the task cannot be done at all, else how each first move loses."""
+        world, arena = self.world, self.arena
+        closed = tuple(CLOSED if f.kind == "door" else 0 for f in world.facts)
+        for actual in [closed, *islice(world.all_environments(), 4096)]:
+            if not self._feasible(actual):
+                where = ", ".join(f"{k} {v}" for k, v in world.describe(actual).items())
+                return ("the task cannot be done at all in the environment where "
+                        f"{where or 'nothing is hidden'}")
+        v = next(u for u in arena.initial if u not in arena.winning)
+        parts = []
+        for m in arena.moves[v]:
+            bad = next(u for u in m.outcomes if u not in arena.winning)
+            learnt = {k: val for k, val in world.describe(bad[2]).items()
+                      if k not in world.describe(v[2])}
+            told = ", ".join(f"{k} {val}" for k, val in learnt.items())
+            parts.append(f"after moving to {m.target}" + (f" it can show {told}" if told else "")
+                         + " and then defeat every continuation")
+        if not parts:
+            return f"the robot has no way out of {v[0]}"
+        return "the environment defeats every first move: " + "; ".join(parts)
+
+    def _feasible(self, actual: tuple[int, ...]) -> bool:
+        """Whether some path in this one world does the task (no guarantee needed)."""
+        arena = self.arena
+        todo, seen = [arena.initial_in(actual)], set()
+        while todo:
+            v = todo.pop()
+            if arena.accepting(v):
+                return True
+            if v in seen:
+                continue
+            seen.add(v)
+            todo.extend(arena.outcome_in(m, actual) for m in arena.moves[v])
+        return False

@@ -1,0 +1,144 @@
+"""The knowledge-based game arena (paper Def. 3), explicitly: the part reachable from the start.
+
+An agent vertex is (x, q, K): region, task-automaton state, knowledge. A *move* is the agent's
+choice of an existing passage out of x (the paper's environment vertex (x, q, K, x^)); its
+*outcomes* are the agent vertices the environment may answer with: every way of revealing the
+facts seen at x^ that K does not know yet. Accepting vertices are terminal: the robot stops at
+the first one (DESIGN.md, Fact 2).
+"""
+
+from __future__ import annotations
+
+import heapq
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Callable, Iterable, Optional
+
+from ..automaton import TaskAutomaton
+from ..model import Knowledge, World
+
+Vertex = tuple[str, int, Knowledge]
+INF = float("inf")
+
+
+@dataclass(frozen=True)
+class Move:
+    target: str
+    cost: int
+    outcomes: tuple[Vertex, ...]
+
+
+class Arena:
+    def __init__(self, world: World, automaton: TaskAutomaton):
+        self.world, self.automaton = world, automaton
+        q0 = automaton.step(automaton.initial, world.labels(world.start))
+        self.initial: tuple[Vertex, ...] = tuple(
+            (world.start, q0, k) for k in world.reveal(world.no_knowledge, world.start))
+        self.moves: dict[Vertex, tuple[Move, ...]] = {}
+        todo = list(self.initial)
+        while todo:
+            v = todo.pop()
+            if v in self.moves:
+                continue
+            self.moves[v] = self._moves(v)
+            todo.extend(u for m in self.moves[v] for u in m.outcomes if u not in self.moves)
+        # deterministic order for tie-breaking: first discovery in a breadth-first sweep
+        self.order: dict[Vertex, int] = {}
+        frontier = list(self.initial)
+        while frontier:
+            nxt = []
+            for v in frontier:
+                if v not in self.order:
+                    self.order[v] = len(self.order)
+                    nxt.extend(u for m in self.moves[v] for u in m.outcomes)
+            frontier = nxt
+
+    def _moves(self, v: Vertex) -> tuple[Move, ...]:
+        x, q, k = v
+        if self.accepting(v):
+            return ()
+        moves = []
+        for e in self.world.out_edges[x]:
+            if self.world.exists(e, k):
+                q2 = self.automaton.step(q, self.world.labels(e.target))
+                outcomes = tuple((e.target, q2, k2) for k2 in self.world.reveal(k, e.target))
+                moves.append(Move(e.target, e.cost, outcomes))
+        return tuple(moves)
+
+    def accepting(self, v: Vertex) -> bool:
+        return v[1] in self.automaton.accepting
+
+    @property
+    def vertices(self) -> Iterable[Vertex]:
+        return self.moves.keys()
+
+    # ----- games ------------------------------------------------------------------------------
+    def minmax(self, payoff: Callable[[Vertex], float]) -> tuple[dict[Vertex, float],
+                                                                 dict[Vertex, Move]]:
+        """Min-max shortest paths to the accepting vertices, with ``payoff`` on arrival.
+
+        A Dijkstra on the AND-OR graph (costs are non-negative): a move is valued once all its
+        outcomes are, an agent vertex by its first valued move. The move that fixes a vertex's
+        value has outcomes fixed earlier, so the returned strategy cannot loop, even on
+        zero-cost cycles. Vertices outside the winning region keep the value infinity.
+        """
+        value: dict[Vertex, float] = {}
+        strategy: dict[Vertex, Move] = {}
+        waiting: dict[tuple[Vertex, int], int] = {}
+        parents: dict[Vertex, list[tuple[Vertex, int]]] = {}
+        heap: list = []
+        for v, moves in self.moves.items():
+            if self.accepting(v):
+                heapq.heappush(heap, (payoff(v), self.order[v], -1, v))
+            for i, m in enumerate(moves):
+                waiting[(v, i)] = len(set(m.outcomes))
+                for u in set(m.outcomes):
+                    parents.setdefault(u, []).append((v, i))
+        while heap:
+            val, _, i, v = heapq.heappop(heap)
+            if v in value:
+                continue
+            value[v] = val
+            if i >= 0:
+                strategy[v] = self.moves[v][i]
+            for p, j in parents.get(v, ()):
+                waiting[(p, j)] -= 1
+                if waiting[(p, j)] == 0 and p not in value:
+                    heapq.heappush(heap, (self.moves[p][j].cost + val, self.order[p], j, p))
+        return {v: value.get(v, INF) for v in self.moves}, strategy
+
+    @cached_property
+    def winning(self) -> frozenset[Vertex]:
+        """The winning region W: vertices from which the task is reached in every world."""
+        values, _ = self.minmax(lambda v: 0)
+        return frozenset(v for v, val in values.items() if val < INF)
+
+    def winning_move(self, m: Move) -> bool:
+        return all(u in self.winning for u in m.outcomes)
+
+    def cooperative_distances(self, actual: Optional[tuple[int, ...]] = None) -> dict[Vertex, int]:
+        """Least cost from the start to each vertex through winning moves only (the best
+        response must itself win in every world); restricted to one world when ``actual``."""
+        dist: dict[Vertex, int] = {}
+        heap = [(0, self.order[v], v) for v in self.initial if self._agrees(v, actual)]
+        while heap:
+            d, _, v = heapq.heappop(heap)
+            if v in dist:
+                continue
+            dist[v] = d
+            for m in self.moves[v]:
+                if self.winning_move(m):
+                    for u in m.outcomes:
+                        if u not in dist and self._agrees(u, actual):
+                            heapq.heappush(heap, (d + m.cost, self.order[u], u))
+        return dist
+
+    @staticmethod
+    def _agrees(v: Vertex, actual: Optional[tuple[int, ...]]) -> bool:
+        return actual is None or all(k is None or k == a for k, a in zip(v[2], actual))
+
+    def outcome_in(self, m: Move, actual: tuple[int, ...]) -> Vertex:
+        return next(u for u in m.outcomes if self._agrees(u, actual))
+
+    def initial_in(self, actual: tuple[int, ...]) -> Vertex:
+        return next(v for v in self.initial if self._agrees(v, actual))

@@ -1,0 +1,121 @@
+"""Exact evaluation of a positional strategy on the explicit arena (DESIGN.md, Fact 1).
+
+reg(xi) = max over the plays pi of xi of cost(pi) - B(K_end(pi)), where B(K) is the least cost
+of a cooperative play from the start, through winning moves, to an accepting vertex, whose
+knowledge is compatible with K. A strategy is any callable vertex -> region name or None (stop).
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import Callable, Optional
+
+from ..model import Knowledge, compatible
+from ..result import Evaluation, Run, Witness
+from .arena import INF, Arena, Move, Vertex
+
+Choose = Callable[[Vertex], Optional[str]]
+
+
+class BestResponse:
+    """B(K) and a knowledge attaining it, from the cooperative distances through winning moves."""
+
+    def __init__(self, arena: Arena):
+        dist = arena.cooperative_distances()
+        self.ends = sorted((d, arena.order[v], v[2]) for v, d in dist.items() if arena.accepting(v))
+
+    def __call__(self, k: Knowledge) -> tuple[float, Optional[Knowledge]]:
+        for d, _, ku in self.ends:
+            if compatible(ku, k):
+                return d, ku
+        return INF, None
+
+
+def move_to(arena: Arena, v: Vertex, target: Optional[str]) -> Optional[Move]:
+    return next((m for m in arena.moves[v] if m.target == target), None)
+
+
+def evaluate(arena: Arena, best: BestResponse, choose: Choose) -> Evaluation:
+    """Regret, worst- and best-case cost of ``choose`` over every world, and a witness world."""
+    memo: dict[Vertex, tuple] = {}
+    on_path: set[Vertex] = set()
+
+    def play(v: Vertex) -> tuple:
+        """(regret, worst, best, path, end knowledge) from v on, or ("fail", reason)."""
+        if v in memo:
+            return memo[v]
+        if v in on_path:
+            return ("fail", f"the strategy loops at {v[0]}")
+        if arena.accepting(v):
+            b, _ = best(v[2])
+            memo[v] = (-b, 0, 0, (v[0],), v[2])
+            return memo[v]
+        target = choose(v)
+        m = move_to(arena, v, target)
+        if m is None:
+            reason = (f"the strategy stops in {v[0]} before the task is done" if target is None
+                      else f"the strategy moves from {v[0]} to {target}, which is not passable")
+            memo[v] = ("fail", reason)
+            return memo[v]
+        on_path.add(v)
+        results = [play(u) for u in m.outcomes]
+        on_path.discard(v)
+        failed = next((r for r in results if r[0] == "fail"), None)
+        if failed:
+            memo[v] = failed
+            return failed
+        top = max(results, key=lambda r: r[0])
+        memo[v] = (m.cost + top[0], m.cost + max(r[1] for r in results),
+                   m.cost + min(r[2] for r in results), (v[0],) + top[3], top[4])
+        return memo[v]
+
+    limit = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(limit, 10 * len(arena.moves) + 1000))
+    try:
+        results = [play(v) for v in arena.initial]
+    finally:
+        sys.setrecursionlimit(limit)
+    failed = next((r for r in results if r[0] == "fail"), None)
+    if failed:
+        return Evaluation(False, None, None, None, None, failed[1])
+    top = max(results, key=lambda r: r[0])
+    b, ku = best(top[4])
+    cost = top[0] + b
+    world = arena.world
+    env = complete(world, top[4], ku)
+    return Evaluation(True, int(top[0]), int(max(r[1] for r in results)),
+                      int(min(r[2] for r in results)),
+                      Witness(world.describe(env), top[3], int(cost), int(b)))
+
+
+def complete(world, k: Knowledge, ku: Optional[Knowledge]) -> tuple[int, ...]:
+    """A full world agreeing with both knowledges (unknown doors open, other facts first value)."""
+    values = []
+    for f, a, b in zip(world.facts, k, ku or world.no_knowledge):
+        values.append(a if a is not None else b if b is not None else len(f.domain) - 1
+                      if f.kind == "door" else 0)
+    return tuple(values)
+
+
+def simulate(arena: Arena, choose: Choose, actual: tuple[int, ...], name: str = "") -> Run:
+    """Run ``choose`` in one actual world; stops on failure (a stop too early, a loop)."""
+    v = arena.initial_in(actual)
+    path, cost, seen = [v[0]], 0, {v}
+    while not arena.accepting(v):
+        m = move_to(arena, v, choose(v))
+        if m is None:
+            break
+        v = arena.outcome_in(m, actual)
+        path.append(v[0])
+        cost += m.cost
+        if v in seen:
+            break
+        seen.add(v)
+    return Run(name, tuple(path), arena.accepting(v), cost, best_response_cost(arena, actual))
+
+
+def best_response_cost(arena: Arena, actual: tuple[int, ...]) -> Optional[int]:
+    """The cost in hindsight: the best winning strategy's cost in this world (None if none)."""
+    dist = arena.cooperative_distances(actual)
+    costs = [d for v, d in dist.items() if arena.accepting(v)]
+    return min(costs) if costs and all(v in arena.winning for v in arena.initial) else None

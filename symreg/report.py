@@ -1,0 +1,50 @@
+"""Plain-text renderings of solutions, runs and comparisons for the terminal."""
+
+from __future__ import annotations
+
+from .result import Run, Solution, json_number
+
+
+def format_solution(s: Solution) -> str:
+    head = f"world {s.world}, method {s.method} ({s.engine} engine)"
+    if not s.winnable:
+        return f"{head}: no strategy guarantees the task: {s.reason}"
+    ev = s.evaluation
+    lines = [f"{head}: regret {ev.regret}" if ev.winning else
+             f"{head}: the strategy does not guarantee the task: {ev.failure}"]
+    if ev.winning:
+        lines.append(f"  worst-case cost {ev.worst_case_cost}, best-case cost {ev.best_case_cost}")
+        w = ev.witness
+        where = ", ".join(f"{k} {v}" for k, v in w.environment.items()) or "the only world"
+        lines.append(f"  regret attained where {where}: path {' '.join(w.path)} costs {w.cost}, "
+                     f"the best response {w.best_response_cost}")
+    if s.claimed_regret is not None:
+        lines.append(f"  Algorithm 1 claims regret {json_number(s.claimed_regret)} (eq. 19)")
+    lines.append(f"  {s.seconds:.3f} s")
+    return "\n".join(lines)
+
+
+def format_run(r: Run) -> str:
+    path = " ".join(r.path)
+    if not r.reached:
+        return f"environment {r.environment}: path {path}: the task is NOT done"
+    return (f"environment {r.environment}: path {path}, cost {r.cost}, best response "
+            f"{r.best_response_cost}, regret {r.regret}")
+
+
+def format_comparison(rows) -> str:
+    header = ["method", "regret", "worst-case", "best-case", "mean cost", "failures", "seconds"]
+    table = [header]
+    for r in rows:
+        j = r.to_json()
+        table.append([r.method, _cell(j["regret"]), _cell(j["worst_case_cost"]),
+                      _cell(j["best_case_cost"]), _cell(j["mean_cost"]),
+                      f"{r.failures}/{r.environments}", f"{j['seconds']:.3f}"])
+    widths = [max(len(row[i]) for row in table) for i in range(len(header))]
+    lines = ["| " + " | ".join(c.ljust(w) for c, w in zip(row, widths)) + " |" for row in table]
+    lines.insert(1, "|" + "|".join("-" * (w + 2) for w in widths) + "|")
+    return "\n".join(lines)
+
+
+def _cell(x) -> str:
+    return "-" if x is None else str(x)

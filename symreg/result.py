@@ -1,0 +1,103 @@
+"""What the engines return: exact evaluations of strategies, runs in one world, solutions.
+
+Every number reported for any method comes from an exact evaluation of the strategy the method
+returned (DESIGN.md); ``claimed_regret`` is the paper's own eq. (19) value, kept for comparison.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Optional
+
+
+@dataclass(frozen=True)
+class Witness:
+    """A world in which the strategy's regret is attained."""
+
+    environment: dict[str, str]
+    path: tuple[str, ...]
+    cost: int
+    best_response_cost: int
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """Exact evaluation of a positional strategy over every world."""
+
+    winning: bool
+    regret: Optional[int]
+    worst_case_cost: Optional[int]
+    best_case_cost: Optional[int]
+    witness: Optional[Witness]
+    failure: Optional[str] = None  # how the strategy fails to guarantee the task, when it does
+
+
+@dataclass(frozen=True)
+class Run:
+    """One execution of a strategy in one actual world."""
+
+    environment: str
+    path: tuple[str, ...]
+    reached: bool
+    cost: int
+    best_response_cost: Optional[int]
+
+    @property
+    def regret(self) -> Optional[int]:
+        if not self.reached or self.best_response_cost is None:
+            return None
+        return self.cost - self.best_response_cost
+
+    def to_json(self) -> dict:
+        return {"environment": self.environment, "path": list(self.path), "reached": self.reached,
+                "cost": self.cost if self.reached else None,
+                "best_response_cost": self.best_response_cost, "regret": self.regret}
+
+
+@dataclass
+class Solution:
+    world: str
+    method: str
+    engine: str
+    winnable: bool
+    evaluation: Optional[Evaluation]
+    strategy: Any = field(repr=False)  # the engine's strategy object: .choose(vertex) -> region | None
+    claimed_regret: Optional[float] = None
+    reason: Optional[str] = None  # why no strategy guarantees the task
+    seconds: float = 0.0
+    stats: dict = field(default_factory=dict)
+
+    def to_json(self) -> dict:
+        ev = self.evaluation
+        out: dict[str, Any] = {
+            "world": self.world, "method": self.method, "engine": self.engine,
+            "winnable": self.winnable,
+            "guarantees_task": ev.winning if ev else False,
+            "regret": ev.regret if ev else None,
+            "worst_case_cost": ev.worst_case_cost if ev else None,
+            "best_case_cost": ev.best_case_cost if ev else None,
+        }
+        if self.method == "paper":
+            out["claimed_regret"] = json_number(self.claimed_regret)
+        out["witness"] = None
+        if ev and ev.witness:
+            w = ev.witness
+            out["witness"] = {"environment": w.environment, "path": list(w.path), "cost": w.cost,
+                              "best_response_cost": w.best_response_cost}
+        if ev and ev.failure:
+            out["failure"] = ev.failure
+        if self.reason:
+            out["reason"] = self.reason
+        out["seconds"] = round(self.seconds, 4)
+        out.update(self.stats)
+        return out
+
+
+def json_number(x: Optional[float]) -> Any:
+    """Integers stay integers; infinities (Algorithm 1 can produce them) become strings."""
+    if x is None:
+        return None
+    if math.isinf(x):
+        return "inf" if x > 0 else "-inf"
+    return int(x) if float(x).is_integer() else x

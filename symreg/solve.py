@@ -1,0 +1,103 @@
+"""The library's front door: solve a spec with a method and an engine, run, compare.
+
+The command line is a thin layer over these functions; a Python user calls them directly.
+"""
+
+from __future__ import annotations
+
+import random
+import time
+from dataclasses import dataclass
+from statistics import mean
+from typing import Iterable, Optional
+
+from .errors import SymregError
+from .parser import Spec
+from .result import Run, Solution
+
+METHODS = ("exact", "paper", "worst-case", "optimistic")
+ENGINES = ("symbolic", "explicit")
+
+
+def make_engine(spec: Spec, engine: str = "symbolic", backend: str = "cudd"):
+    if engine == "explicit":
+        from .explicit import ExplicitEngine
+        return ExplicitEngine(spec)
+    if engine == "symbolic":
+        from .symbolic import SymbolicEngine
+        return SymbolicEngine(spec, backend=backend)
+    raise SymregError(f"unknown engine {engine!r}; choose one of {', '.join(ENGINES)}")
+
+
+def solve(spec: Spec, method: str = "exact", engine: str = "symbolic",
+          backend: str = "cudd") -> Solution:
+    if method not in METHODS:
+        raise SymregError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    return make_engine(spec, engine, backend).solve(method)
+
+
+def environment_values(spec: Spec, name: str) -> tuple[int, ...]:
+    try:
+        return spec.world.environment(name).values
+    except Exception as error:  # ModelError: unknown name
+        raise SymregError(str(error)) from None
+
+
+def sample_environments(spec: Spec, limit: int = 1000, seed: int = 0) -> list[tuple[int, ...]]:
+    """Every environment when there are at most ``limit``, else a seeded sample of ``limit``."""
+    world = spec.world
+    if world.environment_count <= limit:
+        return list(world.all_environments())
+    rng = random.Random(seed)
+    return [tuple(rng.randrange(len(f.domain)) for f in world.facts) for _ in range(limit)]
+
+
+@dataclass
+class Comparison:
+    """One row of ``symreg compare``."""
+
+    method: str
+    solution: Solution
+    mean_cost: Optional[float]
+    failures: int
+    environments: int
+    failed_named: list[str]
+
+    def to_json(self) -> dict:
+        s = self.solution.to_json()
+        return {"method": self.method, "regret": s["regret"], "worst_case_cost": s["worst_case_cost"],
+                "best_case_cost": s["best_case_cost"], "mean_cost": self.mean_cost,
+                "failures": self.failures, "environments": self.environments,
+                "failed_named_environments": self.failed_named,
+                "claimed_regret": s.get("claimed_regret"), "seconds": s["seconds"]}
+
+
+def compare(spec: Spec, methods: Iterable[str] = METHODS, engine: str = "symbolic",
+            backend: str = "cudd", limit: int = 1000, seed: int = 0) -> list[Comparison]:
+    """Every method on one spec: exact regret, costs over (a sample of) all environments."""
+    eng = make_engine(spec, engine, backend)
+    worlds = sample_environments(spec, limit, seed)
+    rows = []
+    for method in methods:
+        solution = eng.solve(method)
+        if solution.strategy is None:
+            rows.append(Comparison(method, solution, None, 0, len(worlds), []))
+            continue
+        start = time.perf_counter()
+        runs = [eng.run(solution.strategy, w) for w in worlds]
+        named = [eng.run(solution.strategy, e.values, e.name) for e in spec.world.environments]
+        costs = [r.cost for r in runs if r.reached]
+        rows.append(Comparison(method, solution, round(mean(costs), 3) if costs else None,
+                               sum(not r.reached for r in runs), len(worlds),
+                               [r.environment for r in named if not r.reached]))
+        solution.stats["simulate_seconds"] = round(time.perf_counter() - start, 4)
+    return rows
+
+
+def simulate(spec: Spec, env: str, method: str = "exact", engine: str = "symbolic",
+             backend: str = "cudd") -> tuple[Solution, Optional[Run]]:
+    eng = make_engine(spec, engine, backend)
+    solution = eng.solve(method)
+    if solution.strategy is None:
+        return solution, None
+    return solution, eng.run(solution.strategy, environment_values(spec, env), env)
