@@ -52,9 +52,9 @@ class ExplicitEngine:
                             reason=self.unwinnable_reason(),
                             seconds=time.perf_counter() - start + self.build_seconds, stats=stats)
         if method == "exact":
-            table, _ = exact(self.arena, self.best)
+            table = exact(self.arena, self.best)
         elif method == "worst-case":
-            table, _ = worst_case(self.arena)
+            table = worst_case(self.arena)
         elif method == "optimistic":
             table = optimistic(self.arena)
         elif method == "paper":

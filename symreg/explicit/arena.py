@@ -73,44 +73,45 @@ class Arena:
         return self.moves.keys()
 
     # ----- games ------------------------------------------------------------------------------
-    def minmax(self, payoff: Callable[[Vertex], float]) -> tuple[dict[Vertex, float],
-                                                                 dict[Vertex, Move]]:
+    def minmax(self, payoff: Callable[[Vertex], float]) -> dict[Vertex, float]:
         """Min-max shortest paths to the accepting vertices, with ``payoff`` on arrival.
 
         A Dijkstra on the AND-OR graph (costs are non-negative): a move is valued once all its
-        outcomes are, an agent vertex by its first valued move. The move that fixes a vertex's
-        value has outcomes fixed earlier, so the returned strategy cannot loop, even on
-        zero-cost cycles. Vertices outside the winning region keep the value infinity.
+        outcomes are, an agent vertex by its first valued move. Vertices outside the winning
+        region keep the value infinity.
         """
         value: dict[Vertex, float] = {}
-        strategy: dict[Vertex, Move] = {}
         waiting: dict[tuple[Vertex, int], int] = {}
         parents: dict[Vertex, list[tuple[Vertex, int]]] = {}
         heap: list = []
         for v, moves in self.moves.items():
             if self.accepting(v):
-                heapq.heappush(heap, (payoff(v), self.order[v], -1, v))
+                heapq.heappush(heap, (payoff(v), self.order[v], v))
             for i, m in enumerate(moves):
                 waiting[(v, i)] = len(set(m.outcomes))
                 for u in set(m.outcomes):
                     parents.setdefault(u, []).append((v, i))
         while heap:
-            val, _, i, v = heapq.heappop(heap)
+            val, _, v = heapq.heappop(heap)
             if v in value:
                 continue
             value[v] = val
-            if i >= 0:
-                strategy[v] = self.moves[v][i]
             for p, j in parents.get(v, ()):
                 waiting[(p, j)] -= 1
                 if waiting[(p, j)] == 0 and p not in value:
-                    heapq.heappush(heap, (self.moves[p][j].cost + val, self.order[p], j, p))
-        return {v: value.get(v, INF) for v in self.moves}, strategy
+                    heapq.heappush(heap, (self.moves[p][j].cost + val, self.order[p], p))
+        return {v: value.get(v, INF) for v in self.moves}
+
+    def strategy(self, value: dict[Vertex, float]) -> dict[Vertex, str]:
+        """The canonical strategy attaining ``value`` (see ``canonical``)."""
+        return canonical(self.moves.keys(), value, self.accepting,
+                         lambda v: [(m.target, m.cost, m.outcomes) for m in self.moves[v]],
+                         self.world.region_index)
 
     @cached_property
     def winning(self) -> frozenset[Vertex]:
         """The winning region W: vertices from which the task is reached in every world."""
-        values, _ = self.minmax(lambda v: 0)
+        values = self.minmax(lambda v: 0)
         return frozenset(v for v, val in values.items() if val < INF)
 
     def winning_move(self, m: Move) -> bool:
@@ -142,3 +143,45 @@ class Arena:
 
     def initial_in(self, actual: tuple[int, ...]) -> Vertex:
         return next(v for v in self.initial if self._agrees(v, actual))
+
+
+def canonical(states, value, terminal, moves, index) -> dict:
+    """The strategy the symbolic engine extracts from value layers, here from a value table.
+
+    For each value c, the states of value c are ranked like the iterates of the layer's
+    fixpoint: rank 0 are terminal or have a positive-cost move into lower values, rank j > 0
+    have a zero-cost move into ranks < j. A rank-0 state takes a positive-cost move attaining
+    c, a rank-j state a zero-cost move into ranks < j; the smallest region index breaks ties.
+    ``moves(s)`` gives (target, cost, successor states); a move is worth cost + the largest
+    successor value.
+    """
+    by_value: dict[float, list] = {}
+    for s in states:
+        if value[s] < INF:
+            by_value.setdefault(value[s], []).append(s)
+    table = {}
+    done: set = set()   # states whose rank is settled (all lower values, then ranks < j)
+    for c in sorted(by_value):
+        layer = [s for s in by_value[c] if not terminal(s)]
+        choice = {}
+        for s in layer:
+            good = [(index[t], t) for t, w, succ in moves(s)
+                    if w > 0 and all(value[u] <= c - w for u in succ)]
+            if good:
+                choice[s] = min(good)[1]
+        done.update(s for s in by_value[c] if terminal(s) or s in choice)
+        table.update(choice)
+        pending = [s for s in layer if s not in choice]
+        while pending:
+            step = {}
+            for s in pending:
+                good = [(index[t], t) for t, w, succ in moves(s)
+                        if w == 0 and all(u in done or value[u] < c for u in succ)]
+                if good:
+                    step[s] = min(good)[1]
+            if not step:
+                raise AssertionError("every state of a finite value has a rank")
+            done.update(step)
+            table.update(step)
+            pending = [s for s in pending if s not in step]
+    return table

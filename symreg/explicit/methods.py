@@ -13,57 +13,56 @@ import heapq
 from typing import Optional
 
 from ..model import Knowledge
-from .arena import Arena, Vertex
+from .arena import INF, Arena, Vertex, canonical
 from .evaluate import BestResponse
 
 Table = dict[Vertex, Optional[str]]
 
 
-def exact(arena: Arena, best: BestResponse) -> tuple[Table, float]:
-    values, strategy = arena.minmax(lambda v: -best(v[2])[0])
-    return {v: m.target for v, m in strategy.items()}, max(values[v] for v in arena.initial)
+def exact(arena: Arena, best: BestResponse) -> Table:
+    return arena.strategy(arena.minmax(lambda v: -best(v[2])[0]))
 
 
-def worst_case(arena: Arena) -> tuple[Table, float]:
-    values, strategy = arena.minmax(lambda v: 0)
-    return {v: m.target for v, m in strategy.items()}, max(values[v] for v in arena.initial)
+def worst_case(arena: Arena) -> Table:
+    return arena.strategy(arena.minmax(lambda v: 0))
 
 
 def optimistic(arena: Arena) -> Table:
     """At (x, q, K) take the first step of a shortest path in the world where every fact K does
-    not know is as favourable as it can be; ties go to fewer steps, then to edge order."""
-    distances: dict[Knowledge, dict] = {}
+    not know is as favourable as it can be (K is a static parameter of that plan)."""
+    world, dfa = arena.world, arena.automaton
+    plans: dict[Knowledge, dict] = {}
     table: Table = {}
     for v in arena.vertices:
+        x, q, k = v
         if arena.accepting(v):
             continue
-        x, q, k = v
-        if k not in distances:
-            distances[k] = _optimistic_distances(arena, k)
-        dist = distances[k]
-        choices = [((m.cost + dist[(m.target, m.outcomes[0][1])][0],
-                     dist[(m.target, m.outcomes[0][1])][1] + 1), i, m.target)
-                   for i, m in enumerate(arena.moves[v])
-                   if (m.target, m.outcomes[0][1]) in dist]
-        table[v] = min(choices)[2] if choices else None
+        if k not in plans:
+            plans[k] = _optimistic_plan(world, dfa, k)
+        table[v] = plans[k].get((x, q))
     return table
 
 
-def _optimistic_distances(arena: Arena, k: Knowledge) -> dict[tuple[str, int], tuple[int, int]]:
-    """(cost, steps) from each product state (x, q) to acceptance in the optimistic world of K."""
-    world, dfa = arena.world, arena.automaton
-    back: dict[tuple[str, int], list] = {}
-    states = [(x, q) for x in world.region_names for q in range(dfa.num_states)]
-    for x, q in states:
-        if q in dfa.accepting:
-            continue
+def _optimistic_plan(world, dfa, k: Knowledge) -> dict:
+    """The canonical shortest-path strategy over product states (x, q) in T_opt(k)."""
+    def moves(s):
+        x, q = s
+        out = []
         for e in world.out_edges[x]:
             gate = world.gates.get(e)
             if gate is None or k[gate[0]] in gate[1] or (k[gate[0]] is None and gate[1]):
-                back.setdefault((e.target, dfa.step(q, world.labels(e.target))), []).append(
-                    ((x, q), e.cost))
-    dist: dict[tuple[str, int], tuple[int, int]] = {}
-    heap = [((0, 0), s) for s in states if s[1] in dfa.accepting]
+                out.append((e.target, e.cost, ((e.target, dfa.step(q, world.labels(e.target))),)))
+        return out
+
+    states = [(x, q) for x in world.region_names for q in range(dfa.num_states)]
+    accepting = lambda s: s[1] in dfa.accepting  # noqa: E731
+    back: dict = {}
+    for s in states:
+        if not accepting(s):
+            for _, w, (t,) in moves(s):
+                back.setdefault(t, []).append((s, w))
+    dist: dict = {}
+    heap = [(0, s) for s in states if accepting(s)]
     while heap:
         d, s = heapq.heappop(heap)
         if s in dist:
@@ -71,6 +70,6 @@ def _optimistic_distances(arena: Arena, k: Knowledge) -> dict[tuple[str, int], t
         dist[s] = d
         for p, w in back.get(s, ()):
             if p not in dist:
-                heapq.heappush(heap, ((d[0] + w, d[1] + 1), p))
-    return dist
-
+                heapq.heappush(heap, (d + w, p))
+    value = {s: dist.get(s, INF) for s in states}
+    return canonical(states, value, accepting, moves, world.region_index)

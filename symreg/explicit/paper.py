@@ -12,8 +12,8 @@ Edge cases the paper leaves open, decided here:
 - inf - inf (an unbounded worst case against alternatives that are all unbounded) is +inf: an
   unbounded worst case is never preferred;
 - ties in the argmin of eq. (14) keep sigma^(k)(v_a) when it is among the minimisers, else the
-  first move in edge-declaration order;
-- sigma^(0) (eq. 11) is the first move in edge-declaration order; a non-accepting vertex with no
+  move to the region declared first (the symbolic engine breaks ties the same way);
+- sigma^(0) (eq. 11) is the move to the region declared first; a non-accepting vertex with no
   move has sigma = stop and keeps cVal = aVal = inf;
 - eq. (15)-(16) use sigma^(k), not sigma^(k+1), exactly as written, and all updates are
   simultaneous (Jacobi style, from the k-th iterate);
@@ -44,8 +44,13 @@ def _sub(a: float, b: float) -> float:
 
 
 def algorithm1(arena: Arena, max_iterations: int = 10_000) -> PaperResult:
-    agents = [v for v in arena.vertices]
+    agents = list(arena.vertices)
     env = [(v, i) for v in agents for i in range(len(arena.moves[v]))]
+    index = arena.world.region_index
+
+    def first(v: Vertex, candidates) -> int:
+        return min(candidates, key=lambda i: index[arena.moves[v][i].target])
+
     sigma: dict[Vertex, Optional[int]] = {}
     c_val: dict = {}
     a_val: dict = {}
@@ -53,7 +58,7 @@ def algorithm1(arena: Arena, max_iterations: int = 10_000) -> PaperResult:
         if arena.accepting(v):
             sigma[v], c_val[v], a_val[v] = None, 0, 0                       # eq. (9)-(10)
         else:
-            sigma[v] = 0 if arena.moves[v] else None                         # eq. (11)
+            sigma[v] = first(v, range(len(arena.moves[v]))) if arena.moves[v] else None  # (11)
             c_val[v] = a_val[v] = INF                                        # eq. (12)
     for e in env:
         c_val[e] = a_val[e] = INF
@@ -72,7 +77,8 @@ def algorithm1(arena: Arena, max_iterations: int = 10_000) -> PaperResult:
                 continue                                                     # eq. (13)
             regs = [reg(v, i) for i in range(len(arena.moves[v]))]
             best = min(regs)
-            new_sigma[v] = sigma[v] if regs[sigma[v]] == best else regs.index(best)  # eq. (14)
+            new_sigma[v] = sigma[v] if regs[sigma[v]] == best else first(                # (14)
+                v, [i for i, r in enumerate(regs) if r == best])
             new_c[v] = c_val[(v, sigma[v])]                                  # eq. (15)
             new_a[v] = a_val[(v, sigma[v])]                                  # eq. (16)
         for v, i in env:

@@ -1,0 +1,134 @@
+"""The knowledge-based game arena as BDD relations (paper Def. 3), partitioned by edge cost.
+
+``moves[w]`` relates an agent vertex (x, q, K) to the robot's next region and task stage
+(x', q') over the passages of cost w that exist under K; ``optimistic_moves[w]`` does the same
+in the world where every fact K does not know is as favourable as it can be. The
+environment's answer — revealing the facts seen on arrival — is not a relation: ``reveal_all``
+and ``reveal_some`` compute it in place, as a universal (antagonistic) or existential
+(cooperative) quantification over the values of the facts that are still unknown.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+from .encoding import Encoding
+
+
+@dataclass(frozen=True)
+class Reveal:
+    """One hidden fact as the arena sees it: where it is revealed, its bits, its valid codes."""
+
+    where: object        # BDD over x: the regions that reveal the fact
+    known: str
+    values: list
+    domain: object       # BDD over the value bits: codes inside the domain
+
+
+class SymbolicArena:
+    def __init__(self, enc: Encoding):
+        self.enc = enc
+        world, dfa, bdd, L = enc.world, enc.automaton, enc.bdd, enc.layout
+        stage_step = {}
+        for labels in {r.labels for r in world.regions}:
+            u = bdd.false
+            for q in range(dfa.num_states):
+                u |= enc.stage(q) & enc.stage(dfa.step(q, labels), primed=True)
+            stage_step[labels] = u
+        self.moves: dict[int, object] = {}
+        self.optimistic_moves: dict[int, object] = {}
+        for e in world.edges:
+            step = enc.region(e.source) & enc.region(e.target, primed=True) & stage_step[
+                world.labels(e.target)]
+            gate = world.gates.get(e)
+            exists = optimistic = bdd.true
+            if gate is not None:
+                f, allowed = gate
+                exists = bdd.false
+                for v in allowed:
+                    exists |= enc.fact_is(f, v)
+                optimistic = exists | ~bdd.var(L.known[f]) if allowed else exists
+            self.moves[e.cost] = self.moves.get(e.cost, bdd.false) | (step & exists)
+            self.optimistic_moves[e.cost] = self.optimistic_moves.get(e.cost, bdd.false) | (
+                step & optimistic)
+        self.costs = sorted(self.moves)
+        self.positive_costs = [w for w in self.costs if w > 0]
+        self.reveals = []
+        for f, fact in enumerate(world.facts):
+            where = bdd.false
+            for r in fact.revealed_at:
+                where |= enc.region(r)
+            self.reveals.append(Reveal(where, L.known[f], list(L.value[f]),
+                                       enc.below(L.value[f], len(fact.domain))))
+
+    def reveal_all(self, z):
+        """{(x, q, K) : every way the facts seen at x may be revealed leads into z}."""
+        bdd = self.enc.bdd
+        for r in self.reveals:
+            fresh = r.where & ~bdd.var(r.known)
+            z = (fresh & bdd.or_forall(~r.domain, bdd.let({r.known: True}, z), r.values)) | (~fresh & z)
+        return z & self.enc.invariant
+
+    def reveal_some(self, z):
+        """{(x, q, K) : some way the facts seen at x may be revealed leads into z}."""
+        bdd = self.enc.bdd
+        for r in self.reveals:
+            fresh = r.where & ~bdd.var(r.known)
+            z = (fresh & bdd.and_exists(r.domain, bdd.let({r.known: True}, z), r.values)) | (~fresh & z)
+        return z & self.enc.invariant
+
+    def post(self, z, relation):
+        """Successors of the non-accepting vertices of z through ``relation`` (over x, q, K,
+        x', q'), after the environment's reveal: each fact seen on arrival becomes known, with
+        any valid value when it was unknown."""
+        enc, bdd = self.enc, self.enc.bdd
+        L = enc.layout
+        moved = bdd.and_exists(z & self.not_accepting, relation, list(L.x + L.q))
+        z = bdd.let(dict(zip(L.xp + L.qp, L.x + L.q)), moved)
+        for r in self.reveals:
+            already = bdd.let({r.known: True}, z)
+            unknown = bdd.exist(r.values, bdd.let({r.known: False}, z))
+            z = (~r.where & z) | (r.where & bdd.var(r.known) & (already | (unknown & r.domain)))
+        return z & enc.invariant
+
+    def reachable(self, initial):
+        """The agent vertices reachable from ``initial`` (the arena's reachable part)."""
+        every = self.enc.bdd.false
+        for m in self.moves.values():
+            every |= m
+        z = initial
+        while True:
+            z2 = z | self.post(z, every)
+            if z2 == z:
+                return z
+            z = z2
+
+    def target(self, z, reveal: str):
+        """z seen from the mover: revealed as ``reveal`` says, then renamed to (x', q', K).
+        "all": every outcome in z (antagonistic); "some": one outcome (cooperative);
+        "none": K is a static parameter (planning in a fixed world)."""
+        if reveal == "all":
+            z = self.reveal_all(z)
+        elif reveal == "some":
+            z = self.reveal_some(z)
+        return self.enc.prime(z)
+
+    def pre(self, z, w: int, reveal: str = "all", moves=None):
+        """Non-accepting (x, q, K) with a cost-w move into z (CPre_w when reveal is "all")."""
+        moves = self.moves if moves is None else moves
+        if w not in moves:
+            return self.enc.bdd.false
+        u = self.enc.bdd.and_exists(moves[w], self.target(z, reveal), self.enc.next_vars)
+        return u & self.not_accepting
+
+    def into(self, z, w: int, reveal: str = "all", moves=None):
+        """The cost-w moves (x, q, K, x', q') into z themselves, for strategy extraction."""
+        moves = self.moves if moves is None else moves
+        if w not in moves:
+            return self.enc.bdd.false
+        return moves[w] & self.target(z, reveal) & self.not_accepting
+
+    @cached_property
+    def not_accepting(self):
+        return ~self.enc.accepting & self.enc.invariant

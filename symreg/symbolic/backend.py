@@ -1,0 +1,89 @@
+"""The BDD package behind the symbolic engine: ``dd.cudd`` (default) or ``dd.autoref``.
+
+Both are used through this one class, so that the algorithms never depend on which one runs
+and both give identical results (tests run every algorithm on both).
+"""
+
+from __future__ import annotations
+
+import warnings
+from typing import Iterable, Optional
+
+from ..errors import SymregError
+
+BACKENDS = ("cudd", "autoref")
+
+
+class Backend:
+    def __init__(self, name: str = "cudd", max_memory: Optional[int] = None, reorder: bool = False):
+        if name == "cudd":
+            import dd.cudd as module
+            self.manager = module.BDD() if max_memory is None else module.BDD(memory_estimate=max_memory)
+            if max_memory is not None:
+                self.manager.configure(max_memory=max_memory)
+            self.manager.configure(reordering=reorder)
+            self._and_exists, self._or_forall = module.and_exists, module.or_forall
+        elif name == "autoref":
+            import dd.autoref as module
+            self.manager = module.BDD()
+            self.manager.configure(reordering=False)
+            self._and_exists = self._or_forall = None
+        else:
+            raise SymregError(f"unknown BDD backend {name!r}; choose one of {', '.join(BACKENDS)}")
+        self.name, self.reorder = name, reorder
+
+    def declare(self, names: Iterable[str]) -> None:
+        self.manager.declare(*names)
+
+    def group_pairs(self, pairs: list[tuple[str, str]]) -> None:
+        """Keep each current/next pair adjacent when CUDD reorders."""
+        if self.name == "cudd" and self.reorder:
+            for a, b in pairs:
+                self.manager.group({a: 2})
+
+    @property
+    def true(self):
+        return self.manager.true
+
+    @property
+    def false(self):
+        return self.manager.false
+
+    def var(self, name: str):
+        return self.manager.var(name)
+
+    def let(self, mapping: dict, u):
+        return self.manager.let(mapping, u)
+
+    def exist(self, names, u):
+        return self.manager.exist(names, u)
+
+    def forall(self, names, u):
+        return self.manager.forall(names, u)
+
+    def and_exists(self, u, v, names):
+        """exists names. u & v, as one relational product where the package has it."""
+        if self._and_exists is not None:
+            return self._and_exists(u, v, names)
+        return self.manager.exist(names, u & v)
+
+    def or_forall(self, u, v, names):
+        """forall names. u | v."""
+        if self._or_forall is not None:
+            return self._or_forall(u, v, names)
+        return self.manager.forall(names, u | v)
+
+    def pick(self, u, care_vars=None) -> Optional[dict]:
+        return self.manager.pick(u, care_vars=care_vars)
+
+    def pick_iter(self, u, care_vars=None):
+        return self.manager.pick_iter(u, care_vars=care_vars)
+
+    def count(self, u, nvars: int) -> int:
+        return int(self.manager.count(u, nvars))
+
+    def peak_nodes(self) -> int:
+        with warnings.catch_warnings():  # dd warns that a key we do not read changed units
+            warnings.simplefilter("ignore")
+            stats = self.manager.statistics()
+        return int(stats.get("peak_nodes", stats.get("n_nodes", 0)))

@@ -1,0 +1,134 @@
+"""B(K): the least cost, in hindsight, of a strategy that wins in every world, over the worlds
+compatible with the knowledge K (DESIGN.md, Facts 1 and 3). Returned as layers over K alone:
+Bset_b = {K : B(K) <= b}.
+
+Two exact ways, and the engine says which one it used (``b_method``):
+
+- ``fact3`` (worlds whose facts are all doors): winning is monotone in the order
+  unknown < closed < open, so B(K) = opt_W(T_opt(K)), the best winning play in the world that
+  opens every door K does not know. It is bracketed by two fixed-world shortest paths with K as
+  a static parameter: B_fast drops the winning-move restriction (a lower bound), B_up keeps
+  only the moves that win even when the robot knows no more than what it sees where it stands
+  and at the start (an upper bound, by monotonicity). Where the two agree for every K, both
+  equal B. The cost grows with the BDDs, not with the number of knowledge sets.
+- ``forward`` (any world, patterns too, and door worlds whose bounds differ): cooperative
+  forward layers over the knowledge gathered along plays through winning moves,
+  F_c = {(x, q, K_u) reached with cost <= c}, then Bset_c = {K : some accepting K_u in F_c is
+  compatible with K}.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .arena import SymbolicArena
+from .layers import Layers, value_layers
+
+
+@dataclass
+class BestResponse:
+    layers: Layers          # over knowledge variables only
+    method: str
+
+    def at(self, b):
+        return self.layers.at(b)
+
+    def value_of(self, k_cube):
+        return self.layers.value_of(k_cube)
+
+    @property
+    def values(self) -> list:
+        return self.layers.values
+
+
+def best_response(arena: SymbolicArena, winning, initial) -> BestResponse:
+    enc = arena.enc
+    if all(f.kind == "door" for f in enc.world.facts):
+        fast = _fixed_world(arena, arena.optimistic_moves)
+        up = _fixed_world(arena, _winning_where_standing(arena, winning))
+        if fast.values == up.values and all(a == b for a, b in zip(fast.sets, up.sets)):
+            return BestResponse(fast, "fact3")
+    return BestResponse(_forward(arena, winning, initial), "forward")
+
+
+def _start(arena: SymbolicArena):
+    enc = arena.enc
+    world = enc.world
+    q0 = enc.automaton.step(enc.automaton.initial, world.labels(world.start))
+    return enc.region(world.start) & enc.stage(q0)
+
+
+def _fixed_world(arena: SymbolicArena, moves) -> Layers:
+    """Shortest distance from the start to acceptance with K a static parameter."""
+    enc = arena.enc
+    dist = value_layers(arena, lambda c: enc.accepting, [0], reveal="none", moves=moves)
+    start = _start(arena)
+    over_k = Layers(false=enc.bdd.false)
+    previous = enc.bdd.false
+    for c, d in zip(dist.values, dist.sets):
+        u = enc.bdd.exist(list(enc.layout.x + enc.layout.q), d & start) & enc.invariant_knowledge
+        if u != previous:
+            over_k.values.append(c)
+            over_k.sets.append(u)
+            previous = u
+    return over_k
+
+
+def _winning_where_standing(arena: SymbolicArena, winning) -> dict:
+    """Per cost, the moves of T_opt(K) that win at (x, q, K_x), where K_x keeps of T_opt(K)
+    only the facts seen at x and at the start: a vertex the robot really reaches knows at least
+    that much, so by monotonicity these moves win there too."""
+    enc, bdd, world = arena.enc, arena.enc.bdd, arena.enc.world
+    L = enc.layout
+    at_start = set(world.revealed_at[world.start])
+    groups: dict[frozenset, object] = {}
+    for x in world.region_names:
+        seen = frozenset(at_start | set(world.revealed_at[x]))
+        groups[seen] = groups.get(seen, bdd.false) | enc.region(x)
+    result = {}
+    for w in arena.moves:
+        winning_moves = arena.into(winning, w, "all")
+        u = bdd.false
+        for seen, where in groups.items():
+            substitution = {}
+            for f in range(len(world.facts)):
+                if f in seen:   # known, with its optimistic value (open when unknown in K)
+                    substitution[L.known[f]] = bdd.true
+                    substitution[L.value[f][0]] = bdd.var(L.value[f][0]) | ~bdd.var(L.known[f])
+                else:
+                    substitution[L.known[f]] = bdd.false
+                    substitution[L.value[f][0]] = bdd.false
+            u |= where & bdd.let(substitution, winning_moves & where)
+        result[w] = u & enc.invariant_knowledge
+    return result
+
+
+def _forward(arena: SymbolicArena, winning, initial) -> Layers:
+    enc, bdd = arena.enc, arena.enc.bdd
+    moves = {w: arena.into(winning, w, "all") for w in arena.moves}  # winning moves only
+    seed = initial & winning
+    reached = value_layers(arena, lambda c: seed, [0], moves=moves,
+                           step=lambda z, w: arena.post(z, moves[w]))
+    result = Layers(false=bdd.false)
+    previous = bdd.false
+    for c, f in zip(reached.values, reached.sets):
+        ends = bdd.exist(list(enc.layout.x + enc.layout.q), f & enc.accepting)
+        u = _compatible_with(arena, ends)
+        if u != previous:
+            result.values.append(c)
+            result.sets.append(u)
+            previous = u
+    return result
+
+
+def _compatible_with(arena: SymbolicArena, ends):
+    """{K : some K_u in ends agrees with K wherever both know a fact}, fact by fact in place."""
+    enc, bdd = arena.enc, arena.enc.bdd
+    L = enc.layout
+    u = ends
+    for f in range(len(enc.world.facts)):
+        k, values = L.known[f], list(L.value[f])
+        any_u = bdd.exist([k] + values, u)
+        unknown_u = bdd.exist(values, bdd.let({k: False}, u))
+        u = (~bdd.var(k) & any_u) | (bdd.var(k) & (u | unknown_u))
+    return u & enc.invariant_knowledge

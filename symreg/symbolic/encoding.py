@@ -1,0 +1,171 @@
+"""The BDD layout: the one place that names variables, orders them and states domain invariants.
+
+Variables (``'`` marks the successor copy, spelled ``_p``):
+- region ``x``: ceil(log2 |X|) bits, with a primed copy ``x'`` for the robot's next region;
+- task stage ``q``: ceil(log2 |Q|) bits, with a primed copy;
+- per hidden fact f: a ``known`` bit ``k_f`` and value bits ``v_f`` (ceil(log2 |domain|)).
+  Knowledge has no primed copy: a reveal is computed in place (``EPre``), which keeps the
+  relations small. Order: q q' bits, then x x' bits interleaved, then facts sorted by where
+  they are revealed (mean index of their revealing regions) so a door sits near its
+  neighbours. Domain invariant: codes below the domain sizes, and unknown => value 0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Iterable, Optional
+
+from ..automaton import TaskAutomaton
+from ..model import Knowledge, World
+from .backend import Backend
+
+
+def _bits(n: int) -> int:
+    return max(1, (n - 1).bit_length())
+
+
+@dataclass(frozen=True)
+class Layout:
+    x: tuple[str, ...]
+    xp: tuple[str, ...]
+    q: tuple[str, ...]
+    qp: tuple[str, ...]
+    known: tuple[str, ...]               # per fact, in World.facts order
+    value: tuple[tuple[str, ...], ...]   # per fact
+    order: tuple[str, ...]               # the initial variable order, top first
+
+    def to_json(self) -> dict:
+        return {"x": list(self.x), "xp": list(self.xp), "q": list(self.q), "qp": list(self.qp),
+                "known": list(self.known), "value": [list(v) for v in self.value],
+                "order": list(self.order)}
+
+
+class Encoding:
+    """Owns the BDD manager's variables for one world and task automaton."""
+
+    def __init__(self, world: World, automaton: TaskAutomaton, bdd: Backend):
+        self.world, self.automaton, self.bdd = world, automaton, bdd
+        nx, nq = _bits(len(world.regions)), _bits(automaton.num_states)
+        x = tuple(f"x{i}" for i in range(nx))
+        q = tuple(f"q{i}" for i in range(nq))
+        known = tuple(f"k{i}" for i in range(len(world.facts)))
+        value = tuple(tuple(f"v{i}_{j}" for j in range(_bits(len(f.domain))))
+                      for i, f in enumerate(world.facts))
+        where = {f: sum(world.region_index[r] for r in fact.revealed_at) / max(1, len(fact.revealed_at))
+                 for f, fact in enumerate(world.facts)}
+        order: list[str] = []
+        for a, b in zip(q, (v + "_p" for v in q)):
+            order += [a, b]
+        for a, b in zip(x, (v + "_p" for v in x)):
+            order += [a, b]
+        for f in sorted(range(len(world.facts)), key=lambda f: (where[f], f)):
+            order += [known[f], *value[f]]
+        self.layout = Layout(x, tuple(v + "_p" for v in x), q, tuple(v + "_p" for v in q),
+                             known, value, tuple(order))
+        bdd.declare(order)
+        bdd.group_pairs([(a, a + "_p") for a in x + q])
+
+    # ----- integers as cubes ---------------------------------------------------------------
+    def code(self, bits: Iterable[str], n: int):
+        """The BDD of ``bits == n`` (bit 0 least significant)."""
+        bdd = self.bdd
+        u = bdd.true
+        for i, b in enumerate(bits):
+            u &= bdd.var(b) if (n >> i) & 1 else ~bdd.var(b)
+        return u
+
+    def below(self, bits: tuple[str, ...], n: int):
+        """The BDD of ``bits < n``."""
+        u = self.bdd.false
+        for value in range(n):
+            u |= self.code(bits, value)
+        return u if n < (1 << len(bits)) else self.bdd.true
+
+    def region(self, name: str, primed: bool = False):
+        return self.code(self.layout.xp if primed else self.layout.x, self.world.region_index[name])
+
+    def stage(self, q: int, primed: bool = False):
+        return self.code(self.layout.qp if primed else self.layout.q, q)
+
+    def fact_is(self, f: int, value: int):
+        return self.bdd.var(self.layout.known[f]) & self.code(self.layout.value[f], value)
+
+    def knowledge(self, k: Knowledge):
+        u = self.bdd.true
+        for f, v in enumerate(k):
+            u &= (~self.bdd.var(self.layout.known[f]) & self.code(self.layout.value[f], 0)
+                  if v is None else self.fact_is(f, v))
+        return u
+
+    def vertex(self, x: str, q: int, k: Knowledge):
+        return self.region(x) & self.stage(q) & self.knowledge(k)
+
+    def assignment(self, x: str, q: int, k: Knowledge) -> dict[str, bool]:
+        """The vertex as values of the current-state variables (for cofactors)."""
+        L = self.layout
+        values = self._bits(L.x, self.world.region_index[x]) | self._bits(L.q, q)
+        for f, v in enumerate(k):
+            values[L.known[f]] = v is not None
+            values |= self._bits(L.value[f], v or 0)
+        return values
+
+    @staticmethod
+    def _bits(bits, n: int) -> dict[str, bool]:
+        return {b: bool((n >> i) & 1) for i, b in enumerate(bits)}
+
+    # ----- invariants and variable sets ----------------------------------------------------
+    @cached_property
+    def invariant_knowledge(self):
+        """Every fact's code inside its domain; an unknown fact has value code 0."""
+        L, bdd = self.layout, self.bdd
+        u = bdd.true
+        for f, fact in enumerate(self.world.facts):
+            u &= self.below(L.value[f], len(fact.domain))
+            u &= bdd.var(L.known[f]) | self.code(L.value[f], 0)
+        return u
+
+    @cached_property
+    def invariant(self):
+        """The knowledge invariant, and codes in range for x and q."""
+        L = self.layout
+        return (self.below(L.x, len(self.world.regions))
+                & self.below(L.q, self.automaton.num_states) & self.invariant_knowledge)
+
+    @cached_property
+    def invariant_next(self):
+        return (self.below(self.layout.xp, len(self.world.regions))
+                & self.below(self.layout.qp, self.automaton.num_states))
+
+    @cached_property
+    def accepting(self):
+        u = self.bdd.false
+        for q in self.automaton.accepting:
+            u |= self.stage(q)
+        return u & self.invariant
+
+    @cached_property
+    def next_vars(self) -> list[str]:
+        return list(self.layout.xp + self.layout.qp)
+
+    @cached_property
+    def knowledge_vars(self) -> list[str]:
+        L = self.layout
+        return list(L.known) + [v for vs in L.value for v in vs]
+
+    def prime(self, u):
+        """Rename x, q to x', q' (knowledge is shared by both sides)."""
+        L = self.layout
+        return self.bdd.let(dict(zip(L.x + L.q, L.xp + L.qp)), u)
+
+    # ----- decoding ------------------------------------------------------------------------
+    def decode_int(self, bits, assignment: dict) -> int:
+        return sum(1 << i for i, b in enumerate(bits) if assignment.get(b, False))
+
+    def decode_knowledge(self, assignment: dict) -> Knowledge:
+        L = self.layout
+        return tuple(self.decode_int(L.value[f], assignment) if assignment.get(L.known[f]) else None
+                     for f in range(len(self.world.facts)))
+
+    def decode_next_region(self, assignment: dict) -> Optional[str]:
+        return self.world.region_names[self.decode_int(self.layout.xp, assignment)]
