@@ -51,7 +51,9 @@ def _split(layered: list, false) -> dict:
 
 
 def _key(levels: dict) -> tuple:
-    return tuple(sorted((v, int(s)) for v, s in levels.items()))
+    """Hashable and canonical; it holds the BDDs themselves, which keeps them alive (a node
+    number alone could be reused after garbage collection)."""
+    return tuple(sorted(levels.items(), key=lambda item: item[0]))
 
 
 def algorithm1(arena: SymbolicArena, initial, max_iterations: int = 10_000) -> PaperResult:
@@ -148,9 +150,9 @@ def algorithm1(arena: SymbolicArena, initial, max_iterations: int = 10_000) -> P
         new_sigma = improve(sigma, regret_levels(c_env, a_env))
         new_c_agent, new_a_agent = agent_levels(sigma, c_env), agent_levels(sigma, a_env)
         new_c_env, new_a_env = env_levels(c_agent, "some"), env_levels(a_agent, "all")
-        config = (int(new_sigma), _key(new_c_agent), _key(new_a_agent), _key(new_c_env),
+        config = (new_sigma, _key(new_c_agent), _key(new_a_agent), _key(new_c_env),
                   _key(new_a_env))
-        if config == (int(sigma), _key(c_agent), _key(a_agent), _key(c_env), _key(a_env)):
+        if config == (sigma, _key(c_agent), _key(a_agent), _key(c_env), _key(a_env)):
             converged = True
             break
         sigma, c_agent, a_agent, c_env, a_env = (new_sigma, new_c_agent, new_a_agent,

@@ -1,0 +1,167 @@
+"""The symbolic engine, on both BDD backends, against the explicit reference engine.
+
+Every method must give identical exactly-evaluated values, and the strategies must be the same
+moves at every vertex they reach (both engines break ties by the same canonical rule); the
+symbolic evaluation of a strategy must equal the explicit evaluation of the same strategy.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, event, given, settings
+from hypothesis import strategies as st
+
+from symreg.explicit import ExplicitEngine
+from symreg.explicit.evaluate import evaluate
+from symreg.parser import load, parse
+from symreg.printer import to_srg
+from symreg.solve import METHODS
+from symreg.symbolic import SymbolicEngine
+from worlds import worlds
+
+SPECS = sorted(Path(__file__).resolve().parent.parent.joinpath("specs").glob("*.srg"))
+BACKENDS = ("cudd", "autoref")
+
+# One-way doors into rooms whose exit may be closed: the best response in hindsight may not
+# enter them (it must win in every world), so B is not the optimistic distance.
+BINDING = {
+    "trap": """
+region s
+region room
+region goal : a
+start s
+edge s -> room cost 1
+door d : room -> goal cost 1
+edge s -> goal cost 10
+task "F a"
+""",
+    "trap_with_look": """
+region s
+region hall
+region room
+region goal : a
+start s
+edge s -> hall cost 1
+edge hall -> s cost 1
+edge hall -> room cost 1
+door d : room -> goal cost 1 seen at hall
+edge s -> goal cost 9
+task "F a"
+""",
+    "two_rooms": """
+region s
+region r1, r2
+region goal : a
+start s
+edge s -> r1 cost 1
+edge s -> r2 cost 2
+door d1 : r1 -> goal cost 1
+door d2 : r2 -> goal cost 1
+edge r2 -> s cost 1
+edge s -> goal cost 7
+task "F a"
+""",
+}
+
+
+def outcome(solution) -> tuple:
+    ev = solution.evaluation
+    if ev is None:
+        return (solution.winnable,)
+    return (solution.winnable, ev.winning, ev.regret, ev.worst_case_cost, ev.best_case_cost)
+
+
+def reached(engine: ExplicitEngine, choose) -> set:
+    """The arena vertices a strategy visits in some world."""
+    arena = engine.arena
+    seen, todo = set(), list(arena.initial)
+    while todo:
+        v = todo.pop()
+        if v in seen or arena.accepting(v):
+            continue
+        seen.add(v)
+        m = next((m for m in arena.moves[v] if m.target == choose(v)), None)
+        if m is not None:
+            todo.extend(m.outcomes)
+    return seen
+
+
+def check_agree(spec) -> None:
+    explicit = ExplicitEngine(spec)
+    symbolic = {b: SymbolicEngine(spec, backend=b) for b in BACKENDS}
+    for method in METHODS:
+        ref = explicit.solve(method)
+        for backend, engine in symbolic.items():
+            got = engine.solve(method)
+            assert outcome(got) == outcome(ref), (method, backend, to_srg(spec.world))
+            if ref.strategy is None:
+                continue
+            assert got.stats["b_method"] in ("fact3", "forward")
+            if method == "paper":
+                assert got.claimed_regret == ref.claimed_regret, (backend, to_srg(spec.world))
+                assert got.stats["iterations"] == ref.stats["iterations"]
+            # the same moves wherever the strategy goes
+            for v in reached(explicit, ref.strategy.choose):
+                assert got.strategy.choose(v) == ref.strategy.choose(v), (method, backend, v)
+            # the symbolic evaluation equals the explicit evaluation of the symbolic strategy
+            again = evaluate(explicit.arena, explicit.best, got.strategy.choose)
+            assert (again.winning, again.regret, again.worst_case_cost, again.best_case_cost) == (
+                got.evaluation.winning, got.evaluation.regret, got.evaluation.worst_case_cost,
+                got.evaluation.best_case_cost)
+            if got.evaluation.winning:
+                w = got.evaluation.witness
+                assert w.cost - w.best_response_cost == got.evaluation.regret
+            # every named environment: the same run, the same best response
+            for env in spec.world.environments:
+                assert (engine.run(got.strategy, env.values, env.name)
+                        == explicit.run(ref.strategy, env.values, env.name))
+
+
+@pytest.mark.parametrize("path", SPECS, ids=[p.stem for p in SPECS])
+def test_specs_agree(path):
+    check_agree(load(path))
+
+
+@pytest.mark.parametrize("name", sorted(BINDING))
+def test_binding_worlds(name):
+    check_agree(parse(BINDING[name], f"{name}.srg"))
+
+
+def test_trap_regret_is_exact():
+    """In `trap` the best response never enters the room (it could be stuck there), so it
+    costs 10 in every world and the safe strategy has regret 0; the optimistic B would
+    claim 2 and regret 8."""
+    spec = parse(BINDING["trap"], "trap.srg")
+    engine = SymbolicEngine(spec)
+    assert engine.best.method == "forward"   # the Fact 3 bounds differ: the fallback is used
+    solution = engine.solve("exact")
+    assert solution.evaluation.regret == 0
+    assert solution.evaluation.worst_case_cost == 10
+
+
+# half of the worlds get a known two-way chain through all regions, so that many are winnable
+RANDOM = st.booleans().flatmap(lambda chain: worlds(max_regions=5, max_doors=3,
+                                                    max_environments=1, chain=chain))
+
+
+@settings(max_examples=400, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(RANDOM)
+def test_random_worlds_agree(world):
+    spec = parse(to_srg(world), "random.srg")
+    engine = SymbolicEngine(spec)
+    event("winnable" if engine.winnable else "not winnable")
+    if engine.best:
+        event(f"B by {engine.best.method}")
+    event("patterns" if world.patterns else "doors only")
+    check_agree(spec)
+
+
+@pytest.mark.slow
+@settings(max_examples=3000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.booleans().flatmap(lambda chain: worlds(max_regions=6, max_doors=4,
+                                                  max_environments=1, chain=chain)))
+def test_random_worlds_agree_slow(world):
+    check_agree(parse(to_srg(world), "random.srg"))
