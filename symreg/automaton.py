@@ -101,7 +101,9 @@ def translate(text: str) -> TaskAutomaton:
     f = parse_formula(text)
     cls = spot.mp_class(f)
     if cls not in ACCEPTED_CLASSES:
-        raise TaskError(f"`{text}` is a {CLASS_NAMES[cls]} property, not a co-safety (guarantee) "
+        name = CLASS_NAMES[cls]
+        article = "an" if name[0] in "aeiou" else "a"
+        raise TaskError(f"`{text}` is {article} {name} property, not a co-safety (guarantee) "
                         "property, so no finite path can satisfy it")
     aut = spot.translate(f, "deterministic", "complete")
     if not (aut.is_deterministic() and spot.is_complete(aut) and spot.is_terminal_automaton(aut)):

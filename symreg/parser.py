@@ -332,8 +332,9 @@ class _Builder:
             return index - 1
         option = self.option(a.children[2], world.region_index)
         if option not in options:
-            raise self.at(a.children[2], f"{{{', '.join(sorted(option))}}} is not one of "
-                                         f"`{token}`'s successor sets")
+            brace = a.children[2].children[0]  # the option is a tree; point at its `{`
+            raise self.at(brace, f"{{{', '.join(sorted(option))}}} is not one of "
+                                 f"`{token}`'s successor sets")
         return options.index(option)
 
 

@@ -1,0 +1,130 @@
+"""Hypothesis strategies for small random valid worlds, shared by the property tests.
+
+``worlds(...)`` draws ``World`` objects built directly (``World.__post_init__`` checks rule A3),
+valid in the sense of DSL.md: every such world can be printed by ``symreg.printer.to_srg`` and
+parsed back unchanged. They are *not* guaranteed to be winnable: filter with the engine if a test
+needs that, or use ``chain=True`` to make every region reachable in the underlying graph.
+
+Usage::
+
+    from worlds import worlds, world_and_text
+
+    @given(worlds(max_regions=4, max_doors=2, patterns=False))
+    def test_something(world): ...
+"""
+
+from __future__ import annotations
+
+from hypothesis import strategies as st
+
+from symreg.model import Door, Edge, Environment, Pattern, Region, World
+from symreg.printer import to_srg
+
+TASKS = ("F a", "F a & F b", "(!b U a) & F b", "F(a & F b)", "a", "X F a", "F a | F b",
+         "true", "false")
+"""Co-safe (guarantee) tasks over the labels ``a`` and ``b``."""
+
+LABELS = ("a", "b", "c")
+
+
+@st.composite
+def worlds(draw, min_regions: int = 1, max_regions: int = 5, max_doors: int = 3,
+           patterns: bool = True, max_environments: int = 2, tasks=TASKS, labels=LABELS,
+           max_cost: int = 5, max_passages: int | None = None, self_loops: bool = True,
+           seen_at: bool = True, coordinates: bool = True, chain: bool = False,
+           region_names=None, door_names=None, name: str = "random") -> World:
+    """A random valid ``World``.
+
+    min_regions, max_regions: how many regions (named ``r0, r1, ...`` unless region_names is given).
+    max_doors: at most this many doors (``d0, d1, ...``); each gates one or more edges (several
+        door lines may share one door) and is listed in the order of its first edge, as the
+        parser builds it. 0 gives worlds without doors.
+    patterns: whether regions without door out-edges may get a successor pattern (its options,
+        distinct, cover all of the region's out-edges; an option may be empty).
+    max_environments: named environments ``env1, env2, ...`` with random fact values (0: none).
+    tasks: the task is drawn from this sequence of co-safe formulas (default TASKS).
+    labels: each region's labels are a random subset of these.
+    max_cost: edge costs are drawn from 0..max_cost.
+    max_passages: at most this many passages drawn (a two-way one counts once); default
+        2 per region.
+    self_loops: whether an edge may go from a region to itself.
+    seen_at: whether doors may get extra ``seen at`` regions.
+    coordinates: whether regions may get drawing coordinates (finite floats).
+    chain: add non-door two-way edges r0 <-> r1 <-> ... (every region reachable in the graph;
+        a pattern may still gate them, and costs are random).
+    region_names, door_names: sequences of identifiers to draw names from instead of the default
+        ones (e.g. to include keywords such as ``open`` or ``at``); they must not overlap.
+    name: the world's name.
+    """
+    n = draw(st.integers(min_regions, max_regions), label="regions")
+    if region_names is None:
+        names = [f"r{i}" for i in range(n)]
+    else:
+        names = draw(st.lists(st.sampled_from(list(region_names)), min_size=n, max_size=n,
+                              unique=True))
+    door_pool = [f"d{i}" for i in range(max_doors)] if door_names is None else list(door_names)
+    doors_here = draw(st.lists(st.sampled_from(door_pool), max_size=max_doors, unique=True)
+                      if door_pool and max_doors else st.just([]))
+
+    regions = []
+    for x in names:
+        point = None
+        if coordinates and draw(st.booleans()):
+            coord = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)
+            point = (draw(coord), draw(coord))
+        regions.append(Region(x, frozenset(draw(st.sets(st.sampled_from(labels)))), point))
+
+    # Passages: (source, target, cost, door), both directions for a two-way one.
+    edges: dict[tuple[str, str], Edge] = {}
+    region = st.sampled_from(names)
+    cost = st.integers(0, max_cost)
+
+    def add(a: str, b: str, c: int, door: str | None, twoway: bool) -> None:
+        for pair in [(a, b), (b, a)] if twoway and a != b else [(a, b)]:
+            if pair not in edges:
+                edges[pair] = Edge(pair[0], pair[1], c, door)
+
+    if chain:
+        for a, b in zip(names, names[1:]):
+            add(a, b, draw(cost), None, True)
+    limit = 2 * n if max_passages is None else max_passages
+    for _ in range(draw(st.integers(0, limit), label="passages")):
+        a, b = draw(region), draw(region)
+        if a == b and not self_loops:
+            continue
+        door = draw(st.none() | st.sampled_from(doors_here)) if doors_here else None
+        add(a, b, draw(cost), door, draw(st.booleans()))
+    edge_list = list(edges.values())
+
+    door_order = list(dict.fromkeys(e.door for e in edge_list if e.door is not None))
+    doors = []
+    for d in door_order:
+        extra = draw(st.sets(region, max_size=2)) if seen_at else set()
+        doors.append(Door(d, frozenset(extra)))
+
+    pattern_list = []
+    if patterns:
+        for x in names:
+            out = [e.target for e in edge_list if e.source == x]
+            if any(e.door for e in edge_list if e.source == x) or not draw(st.booleans()):
+                continue
+            options = draw(st.lists(st.sets(st.sampled_from(out)) if out else st.just(set()),
+                                    min_size=1, max_size=3))
+            missing = set(out) - set().union(*options)
+            options[-1] = options[-1] | missing
+            unique = list(dict.fromkeys(frozenset(o) for o in options))
+            pattern_list.append(Pattern(x, tuple(unique)))
+
+    world = World(name, tuple(regions), draw(region, label="start"), tuple(edge_list),
+                  tuple(doors), tuple(pattern_list), draw(st.sampled_from(list(tasks))))
+    environments = []
+    for i in range(draw(st.integers(0, max_environments), label="environments")):
+        values = tuple(draw(st.integers(0, len(f.domain) - 1)) for f in world.facts)
+        environments.append(Environment(f"env{i + 1}", values))
+    return World(world.name, world.regions, world.start, world.edges, world.doors,
+                 world.patterns, world.task, tuple(environments))
+
+
+def world_and_text(**kwargs):
+    """A strategy for ``(world, to_srg(world))``; keyword arguments go to ``worlds``."""
+    return worlds(**kwargs).map(lambda w: (w, to_srg(w)))
