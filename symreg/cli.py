@@ -4,13 +4,18 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+from pathlib import Path
 
 from . import __version__
 from .errors import SymregError
+from .export import FORMATS, export_to
 from .parser import load
+from .strategy import read as read_strategy
+from .strategy import save
 from .report import format_comparison, format_run, format_solution
-from .solve import ENGINES, METHODS, compare, simulate, solve
+from .solve import ENGINES, METHODS, compare, make_engine, simulate, simulate_strategy_file
 
 EXIT_OK, EXIT_UNWINNABLE, EXIT_ERROR = 0, 1, 2
 
@@ -26,8 +31,8 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("symreg: interrupted", file=sys.stderr)
         return EXIT_ERROR
-    except BrokenPipeError:  # e.g. piped into `head`
-        sys.stderr.close()
+    except BrokenPipeError:  # piped into `head`: stop quietly (Python's documented recipe)
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_OK
 
 
@@ -57,7 +62,12 @@ def _dfa(args) -> int:
 
 
 def _solve(args) -> int:
-    solution = solve(_load(args.spec), args.method, args.engine, args.backend)
+    spec = _load(args.spec)
+    _refuse_overwriting(args.output, args.spec)
+    engine = make_engine(spec, args.engine, args.backend)
+    solution = engine.solve(args.method)
+    if args.output and solution.strategy is not None:
+        save(solution, engine, args.output)
     if args.json:
         print(json.dumps(solution.to_json(), indent=2))
     else:
@@ -66,7 +76,12 @@ def _solve(args) -> int:
 
 
 def _simulate(args) -> int:
-    solution, run = simulate(_load(args.spec), args.env, args.method, args.engine, args.backend)
+    spec = _load(args.spec)
+    if args.strategy:
+        run = simulate_strategy_file(spec, args.env, args.strategy, args.engine, args.backend)
+        solution = None
+    else:
+        solution, run = simulate(spec, args.env, args.method, args.engine, args.backend)
     if run is None:
         print(format_solution(solution), file=sys.stderr)
         return EXIT_UNWINNABLE
@@ -85,6 +100,63 @@ def _compare(args) -> int:
     else:
         print(format_comparison(rows))
     return EXIT_OK if rows[0].solution.winnable else EXIT_UNWINNABLE
+
+
+def _export(args) -> int:
+    _refuse_overwriting(args.output, args.strategy)
+    data = export_to(read_strategy(args.strategy), args.format, args.output)
+    if data is not None:
+        if isinstance(data, bytes):
+            sys.stdout.buffer.write(data)
+        else:
+            sys.stdout.write(data)
+    return EXIT_OK
+
+
+def _refuse_overwriting(output: str | None, source: str) -> None:
+    if output and Path(output).resolve() == Path(source).resolve():
+        raise SymregError(f"refusing to overwrite the input {source} with an output")
+
+
+def _generate(args) -> int:
+    from .generate import city, rooms, write_atomic
+    from .printer import to_srg
+
+    if args.family == "city":
+        world = city(args.size, args.doors, args.seed)
+    else:
+        world = rooms(args.rooms, args.doors, args.seed)
+    text = to_srg(world)
+    if args.output:
+        write_atomic(args.output, text)
+    else:
+        sys.stdout.write(text)
+    return EXIT_OK
+
+
+def _bench(args) -> int:
+    from .bench import BenchConfig, markdown, plot, read_csv, run_bench, write_csv
+    from .generate import write_atomic
+
+    if args.from_csv:
+        rows = read_csv(args.from_csv)
+    else:
+        config = BenchConfig(args.family, args.sizes, args.doors, args.seeds, args.engines,
+                             args.backends, args.methods, args.timeout, args.memory_limit,
+                             args.paired)
+        if not config.runs():
+            raise SymregError("no configuration to run: every door count exceeds what its "
+                              "size can hold")
+        rows = run_bench(config, progress=not args.quiet)
+        if args.output:
+            write_csv(rows, args.output)
+    table = markdown(rows)
+    if args.output and not args.from_csv:
+        write_atomic(str(Path(args.output).with_suffix(".md")), table)
+    if args.plot:
+        plot(rows, args.plot)
+    print(table, end="")
+    return EXIT_OK
 
 
 def _engine_options(p: argparse.ArgumentParser, method: bool = True) -> None:
@@ -114,17 +186,69 @@ def _arguments() -> argparse.ArgumentParser:
 
     p = sub.add_parser("solve", help="synthesize a strategy; report its exact regret and costs")
     p.add_argument("spec", metavar="SPEC")
+    p.add_argument("-o", "--output", metavar="STRATEGY", help="write the strategy file (JSON)")
     _engine_options(p)
     p.set_defaults(run=_solve)
 
     p = sub.add_parser("simulate", help="run the strategy in one named environment")
     p.add_argument("spec", metavar="SPEC")
     p.add_argument("--env", required=True, metavar="NAME", help="a named environment of the spec")
+    p.add_argument("--strategy", metavar="FILE",
+                   help="execute this strategy file instead of solving")
     _engine_options(p)
     p.set_defaults(run=_simulate)
+
+    p = sub.add_parser("export", help="a strategy file as a decision diagram or raw BDD")
+    p.add_argument("strategy", metavar="STRATEGY")
+    p.add_argument("--format", choices=FORMATS, default="dot")
+    p.add_argument("-o", "--output", metavar="OUT", help="write here instead of stdout")
+    p.set_defaults(run=_export)
 
     p = sub.add_parser("compare", help="all methods side by side")
     p.add_argument("spec", metavar="SPEC")
     _engine_options(p, method=False)
     p.set_defaults(run=_compare)
+
+    p = sub.add_parser("generate", help="print a generated world (.srg): city grid or rooms")
+    family = p.add_subparsers(required=True, metavar="FAMILY", dest="family")
+    g = family.add_parser("city", help="a size x size street grid with two-way doors; "
+                                       "firefighting task")
+    g.add_argument("--size", type=int, required=True, metavar="N", help="cells per side (>= 2)")
+    g.add_argument("--doors", type=int, required=True, metavar="K",
+                   help="uncertain streets (at most (N-1)^2)")
+    g.add_argument("--seed", type=int, default=0, metavar="S")
+    g.add_argument("-o", "--output", metavar="FILE", help="write here instead of stdout")
+    g.set_defaults(run=_generate)
+    g = family.add_parser("rooms", help="a corridor with one-way rooms whose exits may be doors; "
+                                        "task F goal")
+    g.add_argument("--rooms", type=int, required=True, metavar="N", help="rooms (>= 1)")
+    g.add_argument("--doors", type=int, required=True, metavar="K",
+                   help="doors among the rooms' passages (at most 3N)")
+    g.add_argument("--seed", type=int, default=0, metavar="S")
+    g.add_argument("-o", "--output", metavar="FILE", help="write here instead of stdout")
+    g.set_defaults(run=_generate)
+
+    p = sub.add_parser("bench", help="the scaling benchmark on generated worlds (one subprocess "
+                                     "per run); CSV, markdown table, plot")
+    p.add_argument("--family", choices=("city", "rooms"), default="city")
+    p.add_argument("--sizes", type=int, nargs="+", default=[4], metavar="N",
+                   help="city side lengths, or room counts")
+    p.add_argument("--doors", type=int, nargs="+", default=[4], metavar="K")
+    p.add_argument("--paired", action="store_true",
+                   help="pair --sizes and --doors element-wise instead of running every pair")
+    p.add_argument("--seeds", type=int, nargs="+", default=[0], metavar="S")
+    p.add_argument("--engines", nargs="+", choices=ENGINES, default=["symbolic"])
+    p.add_argument("--backends", nargs="+", choices=("cudd", "autoref"), default=["cudd"])
+    p.add_argument("--methods", nargs="+", choices=METHODS, default=["exact"])
+    p.add_argument("--timeout", type=float, default=300.0, metavar="SECONDS",
+                   help="per run (default 300)")
+    p.add_argument("--memory-limit", type=float, default=None, metavar="MIB",
+                   help="kill a run whose resident memory exceeds this")
+    p.add_argument("-o", "--output", metavar="FILE",
+                   help="write the runs as CSV here and the table next to it (.md)")
+    p.add_argument("--plot", metavar="PNG", help="plot median seconds against doors")
+    p.add_argument("--from-csv", nargs="+", metavar="CSV",
+                   help="do not run: read these CSV files (for the table and --plot)")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
+    p.set_defaults(run=_bench)
     return parser

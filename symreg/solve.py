@@ -101,3 +101,15 @@ def simulate(spec: Spec, env: str, method: str = "exact", engine: str = "symboli
     if solution.strategy is None:
         return solution, None
     return solution, eng.run(solution.strategy, environment_values(spec, env), env)
+
+
+def simulate_strategy_file(spec: Spec, env: str, path: str, engine: str = "symbolic",
+                           backend: str = "cudd") -> Run:
+    """Execute a saved strategy (not the solver) in a named environment."""
+    from .strategy import Controller, execute, read
+    file = read(path)
+    file.check_world(spec.world)
+    actual = environment_values(spec, env)
+    trail, done, cost = execute(Controller(file, backend), spec.world, actual)
+    best = make_engine(spec, engine, backend).best_response_cost(actual)
+    return Run(env, tuple(trail), done, cost, best)

@@ -14,7 +14,7 @@ from ..model import CLOSED
 from ..parser import Spec
 from ..result import Run, Solution
 from .arena import Arena, Vertex
-from .evaluate import BestResponse, evaluate, simulate
+from .evaluate import BestResponse, best_response_cost, evaluate, simulate
 from .methods import exact, optimistic, worst_case
 from .paper import algorithm1
 
@@ -71,6 +71,9 @@ class ExplicitEngine:
 
     def run(self, strategy, actual: tuple[int, ...], name: str = "") -> Run:
         return simulate(self.arena, strategy.choose, actual, name)
+
+    def best_response_cost(self, actual: tuple[int, ...]) -> Optional[int]:
+        return best_response_cost(self.arena, actual)
 
     def unwinnable_reason(self) -> str:
         """An environment where the task cannot be done at all, else how each first move loses."""

@@ -92,11 +92,12 @@ class SymbolicArena:
             z = (~r.where & z) | (r.where & bdd.var(r.known) & (already | (unknown & r.domain)))
         return z & enc.invariant
 
-    def reachable(self, initial):
-        """The agent vertices reachable from ``initial`` (the arena's reachable part)."""
+    def reachable(self, initial, strategy=None):
+        """The agent vertices reachable from ``initial``: the arena's reachable part, or the
+        part a strategy S(x, q, K, x') visits."""
         every = self.enc.bdd.false
         for m in self.moves.values():
-            every |= m
+            every |= m if strategy is None else m & strategy
         z = initial
         while True:
             z2 = z | self.post(z, every)

@@ -73,6 +73,16 @@ class Backend:
             return self._or_forall(u, v, names)
         return self.manager.forall(names, u | v)
 
+    def top_var(self, u) -> str:
+        return u.var
+
+    def restore_order(self, order: list[str]) -> None:
+        """Put the variables back in ``order`` (after CUDD's dynamic reordering)."""
+        if self.name == "cudd" and self.reorder:
+            import dd.cudd
+            self.manager.configure(reordering=False)
+            dd.cudd.reorder(self.manager, {v: i for i, v in enumerate(order)})
+
     def pick(self, u, care_vars=None) -> Optional[dict]:
         return self.manager.pick(u, care_vars=care_vars)
 

@@ -40,6 +40,27 @@ class Layout:
                 "known": list(self.known), "value": [list(v) for v in self.value],
                 "order": list(self.order)}
 
+    @classmethod
+    def from_json(cls, doc: dict) -> "Layout":
+        return cls(tuple(doc["x"]), tuple(doc["xp"]), tuple(doc["q"]), tuple(doc["qp"]),
+                   tuple(doc["known"]), tuple(tuple(v) for v in doc["value"]), tuple(doc["order"]))
+
+    def assignment(self, region: int, stage: int, knowledge: Knowledge) -> dict[str, bool]:
+        """A vertex as values of the current-state variables (for cofactors)."""
+        values = _bit_values(self.x, region) | _bit_values(self.q, stage)
+        for f, v in enumerate(knowledge):
+            values[self.known[f]] = v is not None
+            values |= _bit_values(self.value[f], v or 0)
+        return values
+
+    def decode_next(self, assignment: dict) -> int:
+        """The next-region code in an assignment of the primed region bits."""
+        return sum(1 << i for i, b in enumerate(self.xp) if assignment.get(b, False))
+
+
+def _bit_values(bits, n: int) -> dict[str, bool]:
+    return {b: bool((n >> i) & 1) for i, b in enumerate(bits)}
+
 
 class Encoding:
     """Owns the BDD manager's variables for one world and task automaton."""
@@ -102,17 +123,7 @@ class Encoding:
         return self.region(x) & self.stage(q) & self.knowledge(k)
 
     def assignment(self, x: str, q: int, k: Knowledge) -> dict[str, bool]:
-        """The vertex as values of the current-state variables (for cofactors)."""
-        L = self.layout
-        values = self._bits(L.x, self.world.region_index[x]) | self._bits(L.q, q)
-        for f, v in enumerate(k):
-            values[L.known[f]] = v is not None
-            values |= self._bits(L.value[f], v or 0)
-        return values
-
-    @staticmethod
-    def _bits(bits, n: int) -> dict[str, bool]:
-        return {b: bool((n >> i) & 1) for i, b in enumerate(bits)}
+        return self.layout.assignment(self.world.region_index[x], q, k)
 
     # ----- invariants and variable sets ----------------------------------------------------
     @cached_property
@@ -168,4 +179,4 @@ class Encoding:
                      for f in range(len(self.world.facts)))
 
     def decode_next_region(self, assignment: dict) -> Optional[str]:
-        return self.world.region_names[self.decode_int(self.layout.xp, assignment)]
+        return self.world.region_names[self.layout.decode_next(assignment)]

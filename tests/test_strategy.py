@@ -1,0 +1,196 @@
+"""Strategy files: round trip, execution equals the in-memory strategy, export, refusals."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pydot
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from symreg.errors import StrategyFileError
+from symreg.explicit import ExplicitEngine
+from symreg.export import export
+from symreg.parser import load, parse
+from symreg.printer import to_srg
+from symreg.strategy import Controller, ControllerError, dumps, execute, from_nodes, read, to_nodes
+from symreg.symbolic import SymbolicEngine
+from symreg.symbolic.backend import Backend
+from worlds import worlds
+
+SPECS = sorted(Path(__file__).resolve().parent.parent.joinpath("specs").glob("*.srg"))
+MOTIVATING = Path(__file__).resolve().parent.parent / "specs" / "motivating.srg"
+
+
+def saved(tmp_path, spec, method="exact", engine_cls=SymbolicEngine):
+    engine = engine_cls(spec)
+    solution = engine.solve(method)
+    path = tmp_path / "strategy.json"
+    if solution.strategy is not None:
+        path.write_text(dumps(solution, engine))
+    return engine, solution, path
+
+
+def test_round_trip_gives_identical_bdds_and_values(tmp_path):
+    engine, solution, path = saved(tmp_path, load(MOTIVATING))
+    file = read(path)
+    bdd = Backend("autoref")            # another package than the one that wrote it
+    bdd.declare(file.doc["layout"]["order"])
+    roots = from_nodes(bdd, file.doc["bdd"]["nodes"], file.doc["bdd"]["roots"],
+                       file.doc["layout"]["order"])
+    assert to_nodes(bdd, roots, file.doc["layout"]["order"]) == (
+        file.doc["bdd"]["nodes"], file.doc["bdd"]["roots"])
+    assert file.doc["values"]["regret"] == solution.evaluation.regret == 2
+    assert file.doc["values"]["worst_case_cost"] == solution.evaluation.worst_case_cost
+    assert file.method == "exact"
+
+
+def test_explicit_and_symbolic_strategies_give_the_same_file(tmp_path):
+    spec = load(MOTIVATING)
+    _, _, a = saved(tmp_path, spec, engine_cls=SymbolicEngine)
+    text = a.read_text()
+    _, _, b = saved(tmp_path, spec, engine_cls=ExplicitEngine)
+    assert b.read_text() == text
+
+
+def runs_agree(spec, tmp_path, method):
+    engine, solution, path = saved(tmp_path, spec, method)
+    if solution.strategy is None:
+        return
+    for actual in spec.world.all_environments():
+        in_memory = engine.run(solution.strategy, actual)
+        trail, done, cost = execute(Controller.from_file(path), spec.world, actual)
+        assert (tuple(trail), done, cost) == (in_memory.path, in_memory.reached, in_memory.cost)
+
+
+@pytest.mark.parametrize("path", SPECS, ids=[p.stem for p in SPECS])
+@pytest.mark.parametrize("method", ["exact", "paper", "worst-case", "optimistic"])
+def test_executing_the_file_equals_the_strategy_on_specs(path, method, tmp_path):
+    runs_agree(load(path), tmp_path, method)
+
+
+@settings(max_examples=60, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(st.booleans().flatmap(lambda chain: worlds(max_regions=4, max_doors=3, chain=chain)),
+       st.sampled_from(["exact", "optimistic"]))
+def test_executing_the_file_equals_the_strategy_on_random_worlds(tmp_path, world, method):
+    runs_agree(parse(to_srg(world), "random.srg"), tmp_path, method)
+
+
+@pytest.mark.parametrize("path", SPECS, ids=[p.stem for p in SPECS])
+def test_cli_solve_export_simulate_agree(path, tmp_path, cli):
+    out = tmp_path / "strategy.json"
+    assert cli("solve", path, "-o", out).code == 0
+    for fmt in ("dot", "json", "dddmp"):
+        target = tmp_path / f"export.{fmt}"
+        assert cli("export", out, "--format", fmt, "-o", target).code == 0
+        assert target.stat().st_size > 0
+    graphs = pydot.graph_from_dot_file(str(tmp_path / "export.dot"))
+    assert graphs and graphs[0].get_nodes()
+    labels = " ".join(n.get_label() or "" for n in graphs[0].get_nodes())
+    assert "stop" in labels and "go to" in labels
+    assert json.loads((tmp_path / "export.json").read_text())["roots"]
+    for env in load(path).world.environments:
+        direct = cli("simulate", path, "--env", env.name, "--json")
+        from_file = cli("simulate", path, "--env", env.name, "--strategy", out, "--json")
+        assert direct.code == from_file.code == 0
+        assert json.loads(direct.out) == json.loads(from_file.out)
+
+
+def test_svg_needs_graphviz(tmp_path, cli):
+    out = tmp_path / "s.json"
+    cli("solve", MOTIVATING, "-o", out)
+    result = cli("export", out, "--format", "svg", "-o", tmp_path / "s.svg")
+    if shutil.which("dot"):
+        assert result.code == 0 and b"<svg" in (tmp_path / "s.svg").read_bytes()
+    else:
+        assert result.code == 2 and "graphviz" in result.err
+        assert not (tmp_path / "s.svg").exists()
+
+
+def test_exported_diagram_decides_on_the_wall(tmp_path):
+    _, _, path = saved(tmp_path, load(MOTIVATING))
+    dot = export(read(path), "dot")
+    # at r2 the robot goes on to r5 if the wall is open and back to r0 if it is closed
+    assert '"wall"' in dot and '"go to r5"' in dot and '"go to r0"' in dot
+
+
+@pytest.mark.parametrize("damage", ["truncate", "edit node", "edit hash", "version", "not json",
+                                    "schema"])
+def test_damaged_files_are_refused(tmp_path, cli, damage):
+    _, _, path = saved(tmp_path, load(MOTIVATING))
+    text = path.read_text()
+    doc = json.loads(text)
+    if damage == "truncate":
+        path.write_text(text[: len(text) // 2])
+    elif damage == "edit node":
+        doc["bdd"]["nodes"][0][1] = 10 ** 6
+        path.write_text(json.dumps(doc))
+    elif damage == "edit hash":
+        doc["model_hash"] = "0" * 64
+        path.write_text(json.dumps(doc))
+    elif damage == "version":
+        doc["version"] = 99
+        path.write_text(json.dumps(doc))
+    elif damage == "not json":
+        path.write_bytes(b"\x80\x81 binary")
+    else:
+        del doc["layout"]
+        path.write_text(json.dumps(doc))
+    result = cli("simulate", MOTIVATING, "--env", "wall", "--strategy", path)
+    assert result.code == 2
+    assert "Traceback" not in result.err and result.err.count("\n") == 1
+    with pytest.raises(StrategyFileError):
+        file = read(path)
+        file.check_world(load(MOTIVATING).world)
+        Controller(file)
+
+
+def test_a_file_for_another_world_is_refused(tmp_path, cli):
+    other = SPECS[0] if SPECS[0] != MOTIVATING else SPECS[-1]
+    _, _, path = saved(tmp_path, load(other))
+    result = cli("simulate", MOTIVATING, "--env", "wall", "--strategy", path)
+    assert result.code == 2 and "another world" in result.err
+
+
+def test_controller_refuses_contradictions(tmp_path):
+    _, _, path = saved(tmp_path, load(MOTIVATING))
+    c = Controller.from_file(path)
+    with pytest.raises(ControllerError):
+        c.next()                                   # nothing observed yet
+    with pytest.raises(ControllerError):
+        c.observe("r2")                            # not the start
+    c.observe("r0")
+    assert c.next() == "r2"
+    with pytest.raises(ControllerError):
+        c.observe("r1")                            # not where it was sent
+    with pytest.raises(ControllerError):
+        c.observe("r2")                            # the wall is seen from r2: must be reported
+    with pytest.raises(ControllerError):
+        c.observe("r2", {"wall": "ajar"})
+    with pytest.raises(ControllerError):
+        c.observe("r2", {"moat": "open"})
+    c.observe("r2", {"wall": "closed"})
+    assert c.next() == "r0"
+    c.observe("r0")
+    assert c.next() == "r1"
+    c.observe("r1")
+    assert c.next() == "r3"
+    with pytest.raises(ControllerError):
+        c.observe("r3", {"wall": "open"})          # cannot be seen from r3
+    c.observe("r3")
+    for region in ("r4", "r5"):
+        assert c.next() == region
+        c.observe(region)
+    assert c.done and c.next() is None
+
+
+def test_output_equal_to_input_is_refused(tmp_path, cli):
+    spec = tmp_path / "m.srg"
+    spec.write_text(MOTIVATING.read_text())
+    result = cli("solve", spec, "-o", spec)
+    assert result.code == 2 and "refusing" in result.err
+    assert spec.read_text() == MOTIVATING.read_text()
