@@ -1,0 +1,486 @@
+"""The scaling benchmark (``symreg bench``): generated worlds, one solve per subprocess.
+
+Each configuration (family x size x doors x seed x engine x backend x method; door counts that
+do not fit a size are skipped, the explicit engine runs once whatever the backends) is solved in
+a child process ``python -m symreg.bench --child PARAMS``, so that a per-run time limit can kill
+it and its peak memory can be measured. The child generates the world (``symreg.generate``),
+solves it and prints one JSON line: status, seconds (``Solution.seconds``) and per phase
+(``stats["phases"]``; for the explicit engine its arena build and solve), its own peak RSS
+(``ru_maxrss``), peak BDD nodes, value layers, ``b_method``, regret. For a child killed at the
+time or memory limit the parent reports the peak RSS it last read from ``/proc``.
+
+Results: rows (dicts with ``COLUMNS`` plus ``phase_<name>`` columns) to CSV, a markdown summary
+(medians over seeds), a plot of seconds against doors. The only output of this module is one
+progress line per run on stderr (through ``tqdm`` when it is installed).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from statistics import median
+from typing import Callable, Iterable, Optional
+
+from .errors import SymregError
+from .generate import FAMILIES, capacity, write_atomic
+
+COLUMNS = ("family", "size", "doors", "seed", "engine", "backend", "method", "status",
+           "time_limit", "seconds", "wall_seconds", "peak_rss_mb", "bdd_nodes", "layers",
+           "b_method", "regret", "winnable", "arena_vertices", "load_avg", "error")
+STATUSES = ("ok", "timeout", "memory", "error")
+RESULT_MARK = "SYMREG-BENCH-RESULT "
+POLL_SECONDS = 0.05
+
+
+@dataclass
+class BenchConfig:
+    family: str = "city"
+    sizes: list[int] = field(default_factory=lambda: [4])
+    doors: list[int] = field(default_factory=lambda: [4])
+    seeds: list[int] = field(default_factory=lambda: [0])
+    engines: list[str] = field(default_factory=lambda: ["symbolic"])
+    backends: list[str] = field(default_factory=lambda: ["cudd"])
+    methods: list[str] = field(default_factory=lambda: ["exact"])
+    timeout: float = 300.0
+    memory_limit_mb: Optional[float] = None   # kill a run whose RSS exceeds this
+    paired: bool = False   # pair sizes[i] with doors[i] instead of every size with every count
+
+    def runs(self) -> list[dict]:
+        """The configurations, in run order (seeds innermost)."""
+        if self.family not in FAMILIES:
+            raise SymregError(f"unknown world family {self.family!r}; choose one of "
+                              f"{', '.join(FAMILIES)}")
+        if self.paired and len(self.sizes) != len(self.doors):
+            raise SymregError(f"--paired needs as many sizes as door counts "
+                              f"(got {len(self.sizes)} and {len(self.doors)})")
+        if self.timeout <= 0:
+            raise SymregError(f"the timeout must be positive (got {self.timeout})")
+        pairs = (list(zip(self.sizes, self.doors)) if self.paired
+                 else [(s, d) for s in self.sizes for d in self.doors])
+        engines = []
+        for engine in self.engines:
+            if engine == "explicit":
+                engines.append(("explicit", "-"))
+            else:
+                engines += [(engine, b) for b in self.backends]
+        runs = []
+        for size, doors in pairs:
+            if doors > capacity(self.family, size) or doors < 0:
+                continue
+            for engine, backend in dict.fromkeys(engines):
+                for method in self.methods:
+                    for seed in self.seeds:
+                        runs.append({"family": self.family, "size": size, "doors": doors,
+                                     "seed": seed, "engine": engine, "backend": backend,
+                                     "method": method})
+        return runs
+
+
+# ----- the child ---------------------------------------------------------------------------------
+def child_run(params: dict) -> dict:
+    """Generate, solve, measure, in this process (what the child process runs)."""
+    from .generate import as_spec, generate
+    from .solve import make_engine
+
+    row: dict = {}
+    t0 = time.perf_counter()
+    try:
+        _preload(params)  # imports (dd.cudd takes 0.2 s) are not the engine's time
+        spec = as_spec(generate(params["family"], params["size"], params["doors"], params["seed"]))
+        t1 = time.perf_counter()
+        engine = make_engine(spec, params["engine"],
+                             params["backend"] if params["backend"] != "-" else "cudd")
+        t2 = time.perf_counter()
+        solution = engine.solve(params["method"])
+        t3 = time.perf_counter()
+        stats = solution.stats
+        phases = stats.get("phases")
+        if not phases:  # the explicit engine: arena (with its best response) then the method
+            build = getattr(engine, "build_seconds", t2 - t1)
+            phases = {"arena": build, "solve": max(0.0, solution.seconds - build)}
+        ev = solution.evaluation
+        row.update(status="ok", seconds=solution.seconds, phases=phases,
+                   bdd_nodes=stats.get("bdd_nodes"), layers=stats.get("layers"),
+                   b_method=stats.get("b_method"), arena_vertices=stats.get("arena_vertices"),
+                   winnable=solution.winnable, regret=ev.regret if ev else None,
+                   generate_seconds=t1 - t0)
+    except MemoryError:
+        row.update(status="memory", error="MemoryError")
+    except Exception as error:  # reported as a row, not raised: the benchmark goes on
+        row.update(status="error", error=f"{type(error).__name__}: {error}"[:300])
+    row["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # KiB on Linux
+    return row
+
+
+def _preload(params: dict) -> None:
+    if params["engine"] == "explicit":
+        import symreg.explicit  # noqa: F401
+    else:
+        import symreg.symbolic  # noqa: F401
+        if params["backend"] == "cudd":
+            import dd.cudd  # noqa: F401
+        else:
+            import dd.autoref  # noqa: F401
+
+
+def _child_main(argv: list[str]) -> int:
+    if len(argv) != 2 or argv[0] != "--child":
+        print("usage: python -m symreg.bench --child PARAMS_JSON", file=sys.stderr)
+        return 2
+    row = child_run(json.loads(argv[1]))
+    sys.stdout.write(RESULT_MARK + json.dumps(row) + "\n")
+    sys.stdout.flush()
+    return 0
+
+
+# ----- the parent --------------------------------------------------------------------------------
+def _peak_rss_mb(pid: int) -> Optional[float]:
+    """VmHWM of a live process (Linux), in MiB."""
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    return None
+
+
+def run_one(params: dict, timeout: float, memory_limit_mb: Optional[float] = None) -> dict:
+    """One configuration in a child process: the child's row, or a timeout/memory/error row."""
+    row = {k: params[k] for k in ("family", "size", "doors", "seed", "engine", "backend", "method")}
+    row["load_avg"] = round(os.getloadavg()[0], 2)  # other work on the machine skews times
+    command = [sys.executable, "-m", "symreg.bench", "--child", json.dumps(params)]
+    with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err:
+        start = time.perf_counter()
+        child = subprocess.Popen(command, stdout=out, stderr=err, stdin=subprocess.DEVNULL)
+        killed, peak = None, None
+        try:
+            while child.poll() is None:
+                elapsed = time.perf_counter() - start
+                peak = _peak_rss_mb(child.pid) or peak
+                if elapsed > timeout:
+                    killed = "timeout"
+                elif memory_limit_mb is not None and peak is not None and peak > memory_limit_mb:
+                    killed = "memory"
+                if killed:
+                    child.kill()
+                    child.wait()
+                    break
+                time.sleep(min(POLL_SECONDS * (1 + elapsed), 0.5))
+        except BaseException:  # e.g. Ctrl-C: never leave the child running
+            child.kill()
+            child.wait()
+            raise
+        wall = time.perf_counter() - start
+        out.seek(0)
+        err.seek(0)
+        stdout, stderr = out.read(), err.read()
+    row["wall_seconds"] = round(wall, 3)
+    row["time_limit"] = timeout
+    if killed:
+        row.update(status=killed, peak_rss_mb=_round(peak, 1),
+                   error=f"killed after {wall:.1f} s" + (
+                       f" at {peak:.0f} MiB" if killed == "memory" and peak else ""))
+        return row
+    result = next((line[len(RESULT_MARK):] for line in reversed(stdout.splitlines())
+                   if line.startswith(RESULT_MARK)), None)
+    if result is None:
+        tail = stderr.strip().splitlines()[-1:] or [f"exit code {child.returncode}"]
+        row.update(status="error", peak_rss_mb=_round(peak, 1),
+                   error=f"the child died ({child.returncode}): {tail[0]}"[:300])
+        return row
+    data = json.loads(result)
+    phases = data.pop("phases", None) or {}
+    data.pop("generate_seconds", None)
+    row.update(data)
+    for name, seconds in phases.items():
+        row[f"phase_{name}"] = round(seconds, 4)
+    row["seconds"] = _round(row.get("seconds"), 4)
+    row["peak_rss_mb"] = _round(row.get("peak_rss_mb"), 1)
+    return row
+
+
+def run_bench(config: BenchConfig, progress: bool = True,
+              on_row: Optional[Callable[[dict], None]] = None) -> list[dict]:
+    """Every configuration of ``config``, sequentially; a progress line per run on stderr."""
+    runs = config.runs()
+    rows = []
+    bar = _progress_bar(len(runs)) if progress else None
+    for i, params in enumerate(runs, 1):
+        row = run_one(params, config.timeout, config.memory_limit_mb)
+        rows.append(row)
+        if on_row:
+            on_row(row)
+        if progress:
+            line = f"[{i}/{len(runs)}] {describe(row)}"
+            if bar is not None:
+                bar.update(1)
+                bar.write(line, file=sys.stderr)
+            else:
+                print(line, file=sys.stderr, flush=True)
+    if bar is not None:
+        bar.close()
+    return rows
+
+
+def _progress_bar(total: int):
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return None
+    return tqdm(total=total, file=sys.stderr, unit="run", leave=False)
+
+
+def describe(row: dict) -> str:
+    """One line for a run."""
+    head = (f"{row['family']} size={row['size']} doors={row['doors']} seed={row['seed']} "
+            f"{row['engine']}{'/' + row['backend'] if row['backend'] != '-' else ''} "
+            f"{row['method']}: {row['status']}")
+    if row["status"] == "ok":
+        phases = ", ".join(f"{k[6:]} {v:.2f}" for k, v in row.items() if k.startswith("phase_"))
+        return (f"{head} {row['seconds']:.2f} s ({phases}), {row['peak_rss_mb']} MiB, "
+                f"regret {row.get('regret')}, B by {row.get('b_method')}")
+    return f"{head} ({row.get('error')})"
+
+
+def _round(x, digits):
+    return None if x is None else round(float(x), digits)
+
+
+# ----- CSV ---------------------------------------------------------------------------------------
+def columns(rows: Iterable[dict]) -> list[str]:
+    """COLUMNS, then every phase column in order of first appearance."""
+    phases: dict[str, None] = {}
+    for row in rows:
+        for k in row:
+            if k.startswith("phase_"):
+                phases.setdefault(k)
+    return list(COLUMNS) + list(phases)
+
+
+def to_csv(rows: list[dict]) -> str:
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=columns(rows), extrasaction="ignore",
+                            lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: ("" if v is None else v) for k, v in row.items()})
+    return buffer.getvalue()
+
+
+def write_csv(rows: list[dict], path: str | Path) -> None:
+    write_atomic(path, to_csv(rows))
+
+
+INTS = ("size", "doors", "seed", "bdd_nodes", "layers", "regret", "arena_vertices")
+FLOATS = ("seconds", "wall_seconds", "peak_rss_mb", "time_limit", "load_avg")
+
+
+def read_csv(paths: Iterable[str | Path]) -> list[dict]:
+    """Rows of CSV files written by ``write_csv`` (numbers parsed back)."""
+    rows = []
+    for path in paths:
+        try:
+            text = Path(path).read_text()
+        except OSError as error:
+            raise SymregError(f"cannot read {path}: {error.strerror}") from None
+        for raw in csv.DictReader(io.StringIO(text)):
+            row: dict = {}
+            for k, v in raw.items():
+                if v == "" or v is None:
+                    row[k] = None
+                elif k in INTS:
+                    row[k] = int(v)
+                elif k in FLOATS or k.startswith("phase_"):
+                    row[k] = float(v)
+                elif k == "winnable":
+                    row[k] = v == "True"
+                else:
+                    row[k] = v
+            if not {"family", "size", "doors", "engine", "status"} <= row.keys():
+                raise SymregError(f"{path} is not a CSV written by symreg bench")
+            rows.append(row)
+    return rows
+
+
+# ----- summaries ---------------------------------------------------------------------------------
+GROUP = ("family", "size", "doors", "engine", "backend", "method")
+
+
+def summarize(rows: list[dict]) -> list[dict]:
+    """One row per configuration without the seed: medians over seeds (a run that did not finish
+    counts as infinitely slow), the largest memory, the phase with the largest median."""
+    groups: dict[tuple, list[dict]] = {}
+    for row in rows:
+        groups.setdefault(tuple(row[k] for k in GROUP), []).append(row)
+    out = []
+    for key, runs in groups.items():
+        ok = [r for r in runs if r["status"] == "ok"]
+        s = dict(zip(GROUP, key))
+        s["runs"] = len(runs)
+        s["ok"] = len(ok)
+        s["statuses"] = ",".join(sorted({r["status"] for r in runs}))
+        killed = [r.get("time_limit") or r.get("wall_seconds") or 0
+                  for r in runs if r["status"] == "timeout"]
+        s["timeout"] = max(killed) if killed else None
+        s["median_seconds"] = median(r["seconds"] if r["status"] == "ok" else math.inf
+                                     for r in runs)
+        phases = [k for k in columns(runs) if k.startswith("phase_")]
+        s["phases"] = {k[6:]: median(r[k] for r in ok if r.get(k) is not None)
+                       for k in phases if any(r.get(k) is not None for r in ok)}
+        s["dominant_phase"] = max(s["phases"], key=s["phases"].get) if s["phases"] else None
+        rss = [r["peak_rss_mb"] for r in runs if r.get("peak_rss_mb") is not None]
+        s["max_rss_mb"] = max(rss) if rss else None
+        nodes = [r["bdd_nodes"] for r in ok if r.get("bdd_nodes") is not None]
+        s["max_bdd_nodes"] = max(nodes) if nodes else None
+        layers = [r["layers"] for r in ok if r.get("layers") is not None]
+        s["median_layers"] = median(layers) if layers else None
+        s["b_method"] = ",".join(sorted({r["b_method"] for r in ok if r.get("b_method")})) or None
+        loads = [r["load_avg"] for r in runs if r.get("load_avg") is not None]
+        s["max_load"] = max(loads) if loads else None
+        s["regrets"] = [r.get("regret") if r["status"] == "ok" else None
+                        for r in sorted(runs, key=lambda r: r["seed"])]
+        out.append(s)
+    return out
+
+
+def _seconds(x: float, timeout: Optional[float]) -> str:
+    if math.isinf(x):
+        return f">{timeout:.0f}" if timeout else "failed"
+    return f"{x:.2f}" if x < 100 else f"{x:.0f}"
+
+
+def markdown(rows: list[dict]) -> str:
+    """The summary as markdown tables: every configuration, then explicit vs symbolic."""
+    summary = summarize(rows)
+    lines = ["| family | size | doors | engine | method | runs | median s | phases (median s) | "
+             "max RSS MiB | max BDD nodes | layers | B by | regret per seed | load |",
+             "|---|---:|---:|---|---|---:|---:|---|---:|---:|---:|---|---|---:|"]
+    for s in summary:
+        engine = s["engine"] + (f"/{s['backend']}" if s["backend"] != "-" else "")
+        phases = ", ".join(f"{k} {v:.2f}" for k, v in s["phases"].items())
+        runs = f"{s['ok']}/{s['runs']}" + ("" if s["ok"] == s["runs"] else f" ({s['statuses']})")
+        regrets = " ".join("-" if r is None else str(r) for r in s["regrets"])
+        lines.append(
+            f"| {s['family']} | {s['size']} | {s['doors']} | {engine} | {s['method']} | {runs} | "
+            f"{_seconds(s['median_seconds'], s['timeout'])} | {phases} | "
+            f"{_fmt(s['max_rss_mb'], '.0f')} | {_fmt(s['max_bdd_nodes'], 'd')} | "
+            f"{_fmt(s['median_layers'], 'g')} | {s['b_method'] or '-'} | {regrets} | "
+            f"{_fmt(s['max_load'], '.1f')} |")
+    text = "\n".join(lines) + "\n"
+    versus = _versus(summary)
+    if versus:
+        text += "\n" + versus
+    return text
+
+
+def _versus(summary: list[dict]) -> str:
+    """Explicit against each symbolic backend, per (family, size, doors, method)."""
+    by = {}
+    for s in summary:
+        by[(s["family"], s["size"], s["doors"], s["method"], s["engine"], s["backend"])] = s
+    lines = []
+    for (family, size, doors, method, engine, backend), s in by.items():
+        if engine != "symbolic":
+            continue
+        e = by.get((family, size, doors, method, "explicit", "-"))
+        if e is None:
+            continue
+        es, ss = e["median_seconds"], s["median_seconds"]
+        if math.isinf(es) and math.isinf(ss):
+            ratio = "n/a"
+        elif math.isinf(es):
+            ratio = f">{e['timeout'] / ss:.0f}x" if e["timeout"] else "n/a"
+        elif math.isinf(ss):
+            ratio = "<1x"
+        else:
+            ratio = f"{es / ss:.1f}x" if ss > 0 else "n/a"
+        same = ("yes" if e["regrets"] == s["regrets"] else
+                "n/a" if None in e["regrets"] or None in s["regrets"] else "NO")
+        lines.append(f"| {family} | {size} | {doors} | {method} | "
+                     f"{_seconds(es, e['timeout'])} | {_seconds(ss, s['timeout'])} ({backend}) | "
+                     f"{ratio} | {same} |")
+    if not lines:
+        return ""
+    head = ["| family | size | doors | method | explicit median s | symbolic median s | "
+            "speed-up | same regrets |", "|---|---:|---:|---|---:|---:|---:|---|"]
+    return "\n".join(head + lines) + "\n"
+
+
+def _fmt(x, spec: str) -> str:
+    return "-" if x is None else format(x, spec)
+
+
+# ----- plot --------------------------------------------------------------------------------------
+def plot(rows: list[dict], path: str | Path, title: Optional[str] = None) -> None:
+    """Median seconds against doors (log scale), one line per family, size, engine and backend;
+    a run that did not finish is drawn as an open marker at its time limit."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    summary = summarize(rows)
+    series: dict[tuple, list[dict]] = {}
+    for s in summary:
+        series.setdefault((s["family"], s["engine"], s["backend"], s["method"], s["size"]),
+                          []).append(s)
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    styles = {"explicit": ("s", "--"), "symbolic": ("o", "-")}
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    sizes = sorted({k[4] for k in series})
+    methods = {k[3] for k in series}
+    for key in sorted(series, key=lambda k: (k[1], k[2], k[4])):
+        family, engine, backend, method, size = key
+        points = sorted(series[key], key=lambda s: s["doors"])
+        marker, line = styles.get(engine, ("^", ":"))
+        color = colors[sizes.index(size) % len(colors)]
+        label = (f"{engine}{'/' + backend if backend != '-' else ''}"
+                 f"{' ' + method if len(methods) > 1 else ''}, {family} {size}"
+                 f"{'x' + str(size) if family == 'city' else ' rooms'}")
+        done = [(s["doors"], s["median_seconds"]) for s in points
+                if not math.isinf(s["median_seconds"])]
+        if done:
+            ax.plot(*zip(*done), marker=marker, linestyle=line, color=color, label=label)
+        lost = [(s["doors"], s["timeout"]) for s in points
+                if math.isinf(s["median_seconds"]) and s["timeout"]]
+        if lost:
+            ax.plot(*zip(*lost), marker=marker, linestyle="none", color=color,
+                    markerfacecolor="none", markersize=10,
+                    label=None if done else label + " (did not finish)")
+    ax.set_yscale("log")
+    ax.set_xlabel("unknown doors")
+    ax.set_ylabel("seconds (median over seeds)")
+    ax.set_title(title or "symreg: exact minimum regret, seconds against doors")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize="small", loc="best")
+    fig.text(0.01, 0.01, "open markers: median run hit the time limit", fontsize="x-small")
+    fig.tight_layout()
+    path = Path(path)
+    directory = path.parent if str(path.parent) else Path(".")
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=directory)
+    os.close(fd)
+    try:
+        fig.savefig(tmp, dpi=120)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except OSError as error:
+        raise SymregError(f"cannot write {path}: {error.strerror}") from None
+    finally:
+        plt.close(fig)
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+if __name__ == "__main__":
+    sys.exit(_child_main(sys.argv[1:]))

@@ -1,0 +1,265 @@
+"""World generators for tests and benchmarks: families of partially-known maps as ``World``s.
+
+Every generator is deterministic per seed (its own ``random.Random(seed)``) and returns a world
+that ``printer.to_srg`` can print and ``parser.parse`` reads back equal. Every generated world is
+winnable with every door closed: the uncertain passages are shortcuts over a known backbone.
+
+- ``city(size, doors, seed)``: a size x size grid of cells with two-way streets; ``doors`` of the
+  streets are uncertain two-way doors (revealed from both ends). Firefighting task: fetch an
+  extinguisher without crossing the fire, then reach the fire. All doors are two-way, so the best
+  response's winning-move restriction never binds here (``b_method`` "fact3").
+- ``rooms(rooms, doors, seed)``: a corridor with rooms hanging off it, entered one way; a room's
+  exits (ahead to the corridor, or back) may be doors, seen only from inside or also through a
+  window from the corridor. A room whose exits are all unseen doors is a trap the robot must not
+  enter, although the optimistic shortest path goes through it: there the restriction binds and
+  the symbolic engine computes B by forward search (``b_method`` "forward"). Task ``F goal``.
+
+``write_atomic`` writes a file via a temporary file in the same directory and ``os.replace``.
+"""
+
+from __future__ import annotations
+
+import os
+import random
+import tempfile
+from pathlib import Path
+
+from .errors import SymregError
+from .model import CLOSED, OPEN, Door, Edge, Environment, Region, World
+from .parser import Spec, parse
+from .printer import to_srg
+
+FIREFIGHTING_TASK = "(!fire U extinguisher) & F fire"
+FAMILIES = ("city", "rooms")
+
+
+# ----- the city grid ---------------------------------------------------------------------------
+def cell(col: int, row: int) -> str:
+    return f"c{col}_{row}"
+
+
+def city_capacity(size: int) -> int:
+    """How many streets of a size x size city can be doors: those outside a spanning tree."""
+    return (size - 1) ** 2 if size >= 2 else 0
+
+
+def city(size: int, doors: int, seed: int = 0) -> World:
+    """A size x size grid city with ``doors`` uncertain two-way streets (see the module doc).
+
+    Regions ``c{col}_{row}`` drawn at (col, row); start ``c0_0`` (label ``base``); street costs
+    1-3; max(2, size // 4) cells hold an ``extinguisher``; the ``fire`` is a cell in the far
+    corner area. The known streets contain a random spanning tree in which the fire is a leaf,
+    so an extinguisher can always be fetched without crossing the fire, with every door closed.
+    Environments: ``all_open``, ``all_closed``, ``random``.
+    """
+    _check_int("size", size)
+    _check_int("doors", doors)
+    _check_int("seed", seed)
+    if size < 2:
+        raise SymregError(f"a city needs size >= 2 (got {size})")
+    capacity = city_capacity(size)
+    if not 0 <= doors <= capacity:
+        raise SymregError(f"a {size}x{size} city has {capacity} streets outside a spanning tree, "
+                          f"so it can have 0 to {capacity} doors (got {doors})")
+    rng = random.Random(seed)
+    cells = [(c, r) for r in range(size) for c in range(size)]
+    start = (0, 0)
+
+    # The fire: a random cell among those farthest from the start (Manhattan distance).
+    far = [p for p in cells if p[0] + p[1] >= 2 * (size - 1) - max(1, size // 3) + 1]
+    fire = rng.choice(far)
+
+    # Streets, in a canonical order: row-major, east then north neighbour.
+    streets: list[tuple[tuple[int, int], tuple[int, int]]] = []
+    for c, r in cells:
+        if c + 1 < size:
+            streets.append(((c, r), (c + 1, r)))
+        if r + 1 < size:
+            streets.append(((c, r), (c, r + 1)))
+    costs = {s: rng.randint(1, 3) for s in streets}
+
+    # A random spanning tree of the grid without the fire (still connected: the grid is
+    # 2-connected), then the fire attached by one street: the fire is a leaf of the tree.
+    tree = _spanning_tree([p for p in cells if p != fire],
+                          [s for s in streets if fire not in s], rng)
+    tree.add(rng.choice([s for s in streets if fire in s]))
+    spare = [s for s in streets if s not in tree]
+    assert len(spare) == capacity
+    door_streets = set(rng.sample(spare, doors))
+
+    # Labels: extinguishers anywhere but the start and the fire.
+    count = min(max(2, size // 4), size * size - 2)
+    extinguishers = set(rng.sample([p for p in cells if p not in (start, fire)], count))
+    regions = []
+    for p in cells:
+        labels = set()
+        if p == start:
+            labels.add("base")
+        if p == fire:
+            labels.add("fire")
+        if p in extinguishers:
+            labels.add("extinguisher")
+        regions.append(Region(cell(*p), frozenset(labels), (float(p[0]), float(p[1]))))
+
+    edges, door_list = [], []
+    for s in streets:
+        a, b = cell(*s[0]), cell(*s[1])
+        name = None
+        if s in door_streets:
+            name = f"d{len(door_list)}"
+            door_list.append(Door(name))
+        edges += [Edge(a, b, costs[s], name), Edge(b, a, costs[s], name)]
+    return _world(f"city{size}_d{doors}_s{seed}", regions, cell(*start), edges, door_list,
+                  FIREFIGHTING_TASK, rng)
+
+
+def _spanning_tree(nodes, links, rng: random.Random) -> set:
+    """A random spanning tree (Kruskal over shuffled links); the graph must be connected."""
+    parent = {n: n for n in nodes}
+
+    def find(n):
+        while parent[n] != n:
+            parent[n] = parent[parent[n]]
+            n = parent[n]
+        return n
+
+    order = list(links)
+    rng.shuffle(order)
+    tree = set()
+    for a, b in order:
+        ra, rb = find(a), find(b)
+        if ra != rb:
+            parent[ra] = rb
+            tree.add((a, b))
+    assert len(tree) == len(nodes) - 1, "the grid without the fire is connected"
+    return tree
+
+
+# ----- corridor and rooms with one-way doors ---------------------------------------------------
+def rooms_capacity(rooms: int) -> int:
+    """How many doors ``rooms(rooms, ...)`` can have: entry, exit ahead and exit back per room."""
+    return 3 * rooms if rooms >= 1 else 0
+
+
+def rooms(rooms: int, doors: int, seed: int = 0) -> World:
+    """A corridor h0 .. h{rooms} (known, two-way, costs 3-5; start h0 ``base``, h{rooms}
+    ``goal``) with one room per corridor cell: room ``r{i}`` is entered one way from h{i}
+    (cost 1) and left one way ahead to h{i+2} (cost 1, a shortcut) or back to h{i} (cost 1-2).
+
+    ``doors`` of these 3 * rooms one-way passages, chosen at random, are doors (an entry door is
+    seen from the corridor, being its source); an exit door ahead is also seen through a window
+    from h{i} with probability 1/2. Task ``F goal``. Environments: ``all_open``,
+    ``all_closed``, ``random``.
+    """
+    n = rooms
+    _check_int("rooms", n)
+    _check_int("doors", doors)
+    _check_int("seed", seed)
+    if n < 1:
+        raise SymregError(f"the rooms family needs at least 1 room (got {n})")
+    capacity = rooms_capacity(n)
+    if not 0 <= doors <= capacity:
+        raise SymregError(f"{n} rooms have {capacity} passages that can be doors, so 0 to "
+                          f"{capacity} doors (got {doors})")
+    rng = random.Random(seed)
+    hall = [f"h{i}" for i in range(n + 1)]
+    room = [f"r{i}" for i in range(n)]
+    regions = []  # interleaved h0 r0 h1 r1 ... h{n}: neighbours get neighbouring indices
+    for i, h in enumerate(hall):
+        labels = {"base"} if i == 0 else {"goal"} if i == n else set()
+        regions.append(Region(h, frozenset(labels), (2.0 * i, 0.0)))
+        if i < n:
+            regions.append(Region(room[i], frozenset(), (2.0 * i + 1, 1.0)))
+
+    # (source, target, cost, kind); kinds are the door slots.
+    passages = []
+    for i in range(n):
+        passages.append((hall[i], hall[i + 1], rng.randint(3, 5), "hall"))
+    for i in range(n):
+        passages.append((hall[i], room[i], 1, "entry"))
+        passages.append((room[i], hall[min(i + 2, n)], 1, "ahead"))
+        passages.append((room[i], hall[i], rng.randint(1, 2), "back"))
+    slots = [k for k, p in enumerate(passages) if p[3] != "hall"]
+    gated = set(rng.sample(slots, doors))
+    windows = {k for k in sorted(gated) if passages[k][3] == "ahead" and rng.random() < 0.5}
+
+    edges, door_list = [], []
+    for k, (a, b, cost, kind) in enumerate(passages):
+        if kind == "hall":
+            edges += [Edge(a, b, cost), Edge(b, a, cost)]
+            continue
+        name = None
+        if k in gated:
+            name = f"d{len(door_list)}"
+            i = int(a[1:]) if kind != "entry" else int(b[1:])
+            seen = frozenset({hall[i]}) if k in windows else frozenset()
+            door_list.append(Door(name, seen))
+        edges.append(Edge(a, b, cost, name))
+    return _world(f"rooms{n}_d{doors}_s{seed}", regions, hall[0], edges, door_list, "F goal", rng)
+
+
+# ----- shared ------------------------------------------------------------------------------------
+def _world(name, regions, start, edges, doors, task, rng: random.Random) -> World:
+    k = len(doors)
+    environments = (Environment("all_open", (OPEN,) * k),
+                    Environment("all_closed", (CLOSED,) * k),
+                    Environment("random", tuple(rng.choice((CLOSED, OPEN)) for _ in range(k))))
+    return World(name, tuple(regions), start, tuple(edges), tuple(doors), (), task, environments)
+
+
+def _check_int(what: str, value) -> None:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise SymregError(f"{what} must be an integer (got {value!r})")
+
+
+def generate(family: str, size: int, doors: int, seed: int = 0) -> World:
+    """``city(size, doors, seed)`` or ``rooms(size, doors, seed)`` by family name."""
+    if family == "city":
+        return city(size, doors, seed)
+    if family == "rooms":
+        return rooms(size, doors, seed)
+    raise SymregError(f"unknown world family {family!r}; choose one of {', '.join(FAMILIES)}")
+
+
+def capacity(family: str, size: int) -> int:
+    """The largest door count ``generate(family, size, ...)`` accepts."""
+    if family == "city":
+        return city_capacity(size)
+    if family == "rooms":
+        return rooms_capacity(size)
+    raise SymregError(f"unknown world family {family!r}; choose one of {', '.join(FAMILIES)}")
+
+
+def as_spec(world: World) -> Spec:
+    """The world as a checked ``Spec`` (with its task automaton), via its ``.srg`` text."""
+    return parse(to_srg(world), f"<{world.name}>", default_name=world.name)
+
+
+def write_atomic(path: str | Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file in the same directory: readers see
+    the old file or the new one, never a half-written one."""
+    path = Path(path)
+    directory = path.parent if str(path.parent) else Path(".")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
+    except OSError as error:
+        raise SymregError(f"cannot write {path}: {error.strerror}") from None
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp's file is private; give it the usual mode
+        os.replace(tmp, path)
+    except OSError as error:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise SymregError(f"cannot write {path}: {error.strerror}") from None
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise

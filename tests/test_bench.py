@@ -1,0 +1,129 @@
+"""The benchmark harness (symreg.bench): configurations, child runs, time limits, CSV, tables, plot.
+No assertion here is about how fast anything is."""
+
+from __future__ import annotations
+
+import csv
+import math
+
+import pytest
+
+from symreg.bench import (COLUMNS, BenchConfig, markdown, plot, read_csv, run_bench, run_one,
+                          summarize, to_csv, write_csv)
+from symreg.cli import main
+from symreg.errors import SymregError
+
+TINY = {"family": "city", "size": 3, "doors": 2, "seed": 0, "engine": "symbolic",
+        "backend": "cudd", "method": "exact"}
+
+
+def test_tiny_bench_through_the_cli(tmp_path, capsys):
+    out = tmp_path / "bench.csv"
+    png = tmp_path / "bench.png"
+    code = main(["bench", "--sizes", "3", "--doors", "2", "--seeds", "0",
+                 "--engines", "symbolic", "explicit", "--timeout", "60",
+                 "-o", str(out), "--plot", str(png)])
+    assert code == 0
+    captured = capsys.readouterr()
+    assert "| city | 3 | 2 | symbolic/cudd | exact | 1/1 |" in captured.out
+    assert "| city | 3 | 2 | explicit | exact | 1/1 |" in captured.out
+    assert "same regrets" in captured.out
+    assert len([l for l in captured.err.splitlines() if l.startswith("[")]) == 2  # progress
+    with open(out) as f:
+        rows = list(csv.DictReader(f))
+    header = list(rows[0])
+    assert header[:len(COLUMNS)] == list(COLUMNS)
+    for column in ("phase_encode", "phase_winning", "phase_best_response", "phase_synthesis",
+                   "phase_evaluation", "phase_arena", "phase_solve"):
+        assert column in header
+    assert [r["engine"] for r in rows] == ["symbolic", "explicit"]
+    assert all(r["status"] == "ok" for r in rows)
+    assert rows[0]["regret"] == rows[1]["regret"] != ""
+    assert rows[0]["b_method"] == "fact3" and int(rows[0]["bdd_nodes"]) > 0
+    assert int(rows[0]["layers"]) > 0
+    assert all(float(r["peak_rss_mb"]) > 0 and float(r["seconds"]) >= 0 for r in rows)
+    assert (tmp_path / "bench.md").read_text() == captured.out
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bench.csv", "bench.md", "bench.png"]
+
+    # Re-reading the CSV gives the same table without running anything.
+    assert main(["bench", "--from-csv", str(out), "-q"]) == 0
+    assert capsys.readouterr().out == captured.out
+
+
+def test_timeout_is_reported_not_raised():
+    row = run_one(dict(TINY, size=6, doors=10, engine="explicit", backend="-"), timeout=0.05)
+    assert row["status"] == "timeout"
+    assert row.get("seconds") is None
+    assert row["time_limit"] == 0.05
+    table = markdown([row])
+    assert "0/1 (timeout)" in table and ">0" in table
+    assert math.isinf(summarize([row])[0]["median_seconds"])
+
+
+def test_errors_in_the_child_become_rows():
+    row = run_one(dict(TINY, method="no-such-method"), timeout=60)
+    assert row["status"] == "error"
+    assert "no-such-method" in row["error"]
+    assert "failed" in markdown([row])
+
+
+def test_run_bench_rows_and_progress(capsys):
+    rows = run_bench(BenchConfig(sizes=[3], doors=[1], seeds=[0, 1], timeout=60))
+    assert [r["seed"] for r in rows] == [0, 1]
+    assert all(r["status"] == "ok" for r in rows)
+    assert capsys.readouterr().err.count("city size=3 doors=1") == 2
+
+
+def test_configurations():
+    config = BenchConfig(sizes=[2, 3], doors=[1, 4, 5], seeds=[0, 1],
+                         engines=["symbolic", "explicit"], backends=["cudd", "autoref"])
+    runs = config.runs()
+    # 2x2 holds 1 door, 3x3 holds 4: (2,1), (3,1), (3,4); 3 engine/backend pairs; 2 seeds.
+    assert len(runs) == 3 * 3 * 2
+    assert {(r["size"], r["doors"]) for r in runs} == {(2, 1), (3, 1), (3, 4)}
+    assert {(r["engine"], r["backend"]) for r in runs} == {
+        ("symbolic", "cudd"), ("symbolic", "autoref"), ("explicit", "-")}
+    paired = BenchConfig(sizes=[2, 3], doors=[1, 4], paired=True).runs()
+    assert [(r["size"], r["doors"]) for r in paired] == [(2, 1), (3, 4)]
+    rooms = BenchConfig(family="rooms", sizes=[2], doors=[6, 7]).runs()
+    assert [(r["size"], r["doors"]) for r in rooms] == [(2, 6)]
+    with pytest.raises(SymregError, match="as many sizes"):
+        BenchConfig(sizes=[2, 3], doors=[1], paired=True).runs()
+    with pytest.raises(SymregError, match="unknown world family"):
+        BenchConfig(family="maze").runs()
+    with pytest.raises(SymregError, match="timeout"):
+        BenchConfig(timeout=0).runs()
+
+
+def _row(seed, engine, seconds, status="ok", regret=1, **phases):
+    row = dict(TINY, seed=seed, engine=engine, backend="-" if engine == "explicit" else "cudd",
+               status=status, seconds=seconds if status == "ok" else None, wall_seconds=1.0,
+               time_limit=10.0, peak_rss_mb=50.0, regret=regret if status == "ok" else None)
+    row.update({f"phase_{k}": v for k, v in phases.items()})
+    return row
+
+
+def test_summary_medians_and_versus_table(tmp_path):
+    rows = [_row(0, "symbolic", 0.1, encode=0.05, synthesis=0.05),
+            _row(1, "symbolic", 0.3, encode=0.1, synthesis=0.2),
+            _row(2, "symbolic", 0.2, encode=0.05, synthesis=0.15),
+            _row(0, "explicit", 5.0, arena=4.0, solve=1.0),
+            _row(1, "explicit", 0, status="timeout"),
+            _row(2, "explicit", 30.0, arena=20.0, solve=10.0)]
+    summary = {s["engine"]: s for s in summarize(rows)}
+    assert summary["symbolic"]["median_seconds"] == 0.2
+    assert summary["symbolic"]["dominant_phase"] == "synthesis"
+    assert summary["explicit"]["median_seconds"] == 30.0   # the timeout counts as slowest
+    assert summary["explicit"]["regrets"] == [1, None, 1]
+    table = markdown(rows)
+    assert "| city | 3 | 2 | exact | 30.00 | 0.20 (cudd) | 150.0x | n/a |" in table
+    path = tmp_path / "rows.csv"
+    write_csv(rows, path)
+    again = read_csv([path])
+    assert markdown(again) == table
+    assert to_csv(again) == to_csv(rows)
+    plot(rows, tmp_path / "p.png")
+    assert (tmp_path / "p.png").stat().st_size > 0
+    with pytest.raises(SymregError, match="cannot read"):
+        read_csv([tmp_path / "missing.csv"])

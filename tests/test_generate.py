@@ -1,0 +1,182 @@
+"""World generators (symreg.generate): valid, deterministic, exact door counts, winnable with every
+door closed; the rooms family makes the best response's restriction bind; engines agree on them."""
+
+from __future__ import annotations
+
+import os
+from collections import deque
+
+import pytest
+
+from symreg.cli import main
+from symreg.errors import SymregError
+from symreg.explicit import ExplicitEngine
+from symreg.generate import (as_spec, capacity, city, city_capacity, generate, rooms,
+                             rooms_capacity, write_atomic)
+from symreg.model import World
+from symreg.parser import load, parse
+from symreg.printer import to_srg
+from symreg.symbolic import SymbolicEngine
+
+CITIES = [(2, 0, 0), (2, 1, 3), (3, 2, 0), (3, 4, 1), (4, 5, 2), (5, 16, 0), (6, 10, 7)]
+ROOMS = [(1, 0, 0), (1, 3, 1), (3, 4, 0), (4, 6, 2), (5, 15, 3)]
+
+
+def _all_worlds():
+    for size, doors, seed in CITIES:
+        yield city(size, doors, seed)
+    for n, doors, seed in ROOMS:
+        yield rooms(n, doors, seed)
+
+
+@pytest.mark.parametrize("world", list(_all_worlds()), ids=lambda w: w.name)
+def test_round_trip(world):
+    text = to_srg(world)
+    assert parse(text).world == world
+    assert as_spec(world).world == world
+
+
+@pytest.mark.parametrize("make, args", [(city, (5, 8)), (rooms, (4, 7))])
+def test_deterministic_per_seed(make, args):
+    assert make(*args, seed=3) == make(*args, seed=3)
+    assert to_srg(make(*args, seed=3)) == to_srg(make(*args, seed=3))
+    assert len({to_srg(make(*args, seed=s)) for s in range(5)}) > 1
+
+
+def test_generators_do_not_touch_the_global_rng():
+    import random
+    random.seed(1)
+    expected = random.random()
+    random.seed(1)
+    city(6, 10, 4)
+    rooms(4, 6, 4)
+    assert random.random() == expected
+
+
+@pytest.mark.parametrize("size, doors, seed", CITIES)
+def test_city_shape(size, doors, seed):
+    w = city(size, doors, seed)
+    assert len(w.regions) == size * size
+    assert len(w.doors) == doors
+    assert sum(e.door is not None for e in w.edges) == 2 * doors   # two-way: both directions
+    assert len(w.edges) == 2 * 2 * size * (size - 1)
+    assert w.start == "c0_0" and "base" in w.labels("c0_0")
+    assert w.region(f"c{size - 1}_0").at == (size - 1.0, 0.0)
+    fires = [r.name for r in w.regions if "fire" in r.labels]
+    assert len(fires) == 1 and fires[0] != w.start
+    assert sum("extinguisher" in r.labels for r in w.regions) == max(2, size // 4)
+    assert all(1 <= e.cost <= 3 for e in w.edges)
+    assert {e.name for e in w.environments} == {"all_open", "all_closed", "random"}
+    # Every door is revealed at both of its ends.
+    for fact in w.facts:
+        ends = {x for e in w.edges if e.door == fact.name for x in (e.source, e.target)}
+        assert fact.revealed_at == ends
+    # The known streets connect every cell, and do so without passing the fire.
+    assert _reachable(w, avoid=None) == set(w.region_names)
+    assert _reachable(w, avoid=fires[0]) == set(w.region_names) - {fires[0]}
+
+
+@pytest.mark.parametrize("n, doors, seed", ROOMS)
+def test_rooms_shape(n, doors, seed):
+    w = rooms(n, doors, seed)
+    assert len(w.regions) == 2 * n + 1
+    assert len(w.doors) == doors
+    assert sum(e.door is not None for e in w.edges) == doors   # one-way doors
+    assert {e.name for e in w.environments} == {"all_open", "all_closed", "random"}
+    assert "goal" in w.labels(f"h{n}") and w.start == "h0"
+    # The corridor alone leads to the goal.
+    assert f"h{n}" in _reachable(w, avoid=None)
+
+
+def _reachable(world: World, avoid) -> set[str]:
+    """Regions reachable from the start over known edges, never entering ``avoid``."""
+    seen, todo = {world.start}, deque([world.start])
+    while todo:
+        x = todo.popleft()
+        for e in world.out_edges[x]:
+            if e.door is None and e.target not in seen and e.target != avoid:
+                seen.add(e.target)
+                todo.append(e.target)
+    return seen
+
+
+def _without_doors(world: World) -> World:
+    """The world in which every door is closed, as a known-only world."""
+    return World(world.name, world.regions, world.start,
+                 tuple(e for e in world.edges if e.door is None), (), (), world.task, ())
+
+
+@pytest.mark.parametrize("world", [city(2, 1, 0), city(3, 4, 1), city(4, 5, 2), city(5, 3, 3),
+                                   rooms(2, 6, 0), rooms(4, 12, 1), rooms(3, 5, 2)],
+                         ids=lambda w: w.name)
+def test_winnable_with_every_door_closed(world):
+    assert ExplicitEngine(as_spec(_without_doors(world))).winnable
+    engine = ExplicitEngine(as_spec(world))
+    assert engine.winnable
+    solution = engine.solve("exact")
+    run = engine.run(solution.strategy, world.environment("all_closed").values, "all_closed")
+    assert run.reached
+
+
+def test_rooms_make_the_restriction_bind():
+    methods = {SymbolicEngine(as_spec(rooms(4, 6, seed))).best.method for seed in range(8)}
+    assert "forward" in methods
+
+
+@pytest.mark.parametrize("world", [city(3, 2, 0), city(3, 4, 1), city(4, 3, 5), city(4, 4, 0),
+                                   rooms(3, 4, 3), rooms(4, 6, 3), rooms(4, 6, 5)],
+                         ids=lambda w: w.name)
+def test_engines_agree(world):
+    spec = as_spec(world)
+    explicit = ExplicitEngine(spec).solve("exact")
+    symbolic = SymbolicEngine(spec).solve("exact")
+    assert explicit.winnable and symbolic.winnable
+    assert explicit.evaluation.regret == symbolic.evaluation.regret
+
+
+def test_a_binding_world_is_among_the_cross_checked():
+    assert SymbolicEngine(as_spec(rooms(4, 6, 3))).best.method == "forward"
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: city(1, 0, 0), "size >= 2"),
+    (lambda: city(3, 5, 0), "0 to 4 doors"),
+    (lambda: city(4, -1, 0), "0 to 9 doors"),
+    (lambda: city(4.0, 1, 0), "size must be an integer"),
+    (lambda: rooms(0, 0, 0), "at least 1 room"),
+    (lambda: rooms(2, 7, 0), "0 to 6 doors"),
+    (lambda: generate("maze", 3, 1), "unknown world family"),
+])
+def test_errors(call, message):
+    with pytest.raises(SymregError, match=message):
+        call()
+
+
+def test_capacities():
+    assert city_capacity(20) == 361 == capacity("city", 20)
+    assert rooms_capacity(5) == 15 == capacity("rooms", 5)
+    city(4, city_capacity(4), 0)
+    rooms(3, rooms_capacity(3), 0)
+
+
+def test_cli_generate(tmp_path, capsys):
+    assert main(["generate", "city", "--size", "3", "--doors", "2", "--seed", "1"]) == 0
+    assert parse(capsys.readouterr().out).world == city(3, 2, 1)
+    out = tmp_path / "r.srg"
+    assert main(["generate", "rooms", "--rooms", "3", "--doors", "4", "--seed", "2",
+                 "-o", str(out)]) == 0
+    assert capsys.readouterr().out == ""
+    assert load(out).world == rooms(3, 4, 2)
+    assert os.listdir(tmp_path) == ["r.srg"]
+    assert main(["generate", "city", "--size", "3", "--doors", "9"]) == 2
+    assert "0 to 4 doors" in capsys.readouterr().err
+
+
+def test_write_atomic_replaces(tmp_path):
+    path = tmp_path / "a.srg"
+    write_atomic(path, "one\n")
+    write_atomic(path, "two\n")
+    assert path.read_text() == "two\n"
+    assert os.listdir(tmp_path) == ["a.srg"]
+    with pytest.raises(SymregError, match="cannot write"):
+        write_atomic(tmp_path / "missing" / "b.srg", "x")
