@@ -7,6 +7,8 @@ symbolic evaluation of a strategy must equal the explicit evaluation of the same
 
 from __future__ import annotations
 
+import random
+from collections import Counter
 from pathlib import Path
 
 import pytest
@@ -19,7 +21,7 @@ from symreg.parser import load, parse
 from symreg.printer import to_srg
 from symreg.solve import METHODS
 from symreg.symbolic import SymbolicEngine
-from worlds import worlds
+from worlds import shortcut_world, worlds
 
 SPECS = sorted(Path(__file__).resolve().parent.parent.joinpath("specs").glob("*.srg"))
 BACKENDS = ("cudd", "autoref")
@@ -157,6 +159,25 @@ def test_random_worlds_agree(world):
         event(f"B by {engine.best.method}")
     event("patterns" if world.patterns else "doors only")
     check_agree(spec)
+
+
+def test_shortcut_worlds_agree():
+    """Seeded shortcut worlds (cheap uncertain doors beside an expensive known route): unlike
+    the broad worlds, many of them have a positive regret and a binding restriction."""
+    seen: Counter[str] = Counter()
+    for seed in range(200):
+        world = shortcut_world(random.Random(seed))
+        spec = parse(to_srg(world), f"shortcut{seed}.srg")
+        try:
+            check_agree(spec)
+        except AssertionError as error:
+            raise AssertionError(f"seed {seed}:\n{to_srg(world)}") from error
+        engine = ExplicitEngine(spec)
+        if engine.winnable:
+            regret = engine.solve("exact").evaluation.regret
+            seen["regret > 0" if regret else "regret 0"] += 1
+            seen[SymbolicEngine(spec).best.method] += 1
+    assert seen["regret > 0"] >= 10 and seen["forward"] >= 5 and seen["fact3"] >= 5, seen
 
 
 @pytest.mark.slow

@@ -128,3 +128,60 @@ def worlds(draw, min_regions: int = 1, max_regions: int = 5, max_doors: int = 3,
 def world_and_text(**kwargs):
     """A strategy for ``(world, to_srg(world))``; keyword arguments go to ``worlds``."""
     return worlds(**kwargs).map(lambda w: (w, to_srg(w)))
+
+
+SHORTCUT_TASKS = ("F a", "F a & F b", "(!b U a) & F b", "F(a & F b)", "X F a", "false",
+                  "F a | F b", "!a U b", "F(b & X a)")
+
+
+def shortcut_world(rng, max_regions: int = 5, max_doors: int = 3) -> World:
+    """A world where uncertainty is likely to matter: a known, mostly two-way backbone with
+    expensive passages (cost 2-8) from the start r0 to the last region (labelled ``a``), cheap
+    doors (cost 0-2, one- or two-way, some gating several passages, some seen elsewhere) whose
+    sources are not the start, a few extra known passages (often one-way: traps are possible),
+    and sometimes one region with successor patterns. Not always winnable.
+
+    ``tests/worlds.py`` draws valid worlds of every shape, but almost none of them has a
+    positive regret; this one gives about one winnable world in eight with regret > 0.
+    """
+    n = rng.randint(2, max_regions) if rng.random() < 0.3 else rng.randint(3, max_regions)
+    names = [f"r{i}" for i in range(n)]
+    a_at = {names[-1]} | set(rng.sample(names[1:], rng.randint(0, 1)))
+    b_at = set(rng.sample(names[1:], rng.randint(0, min(2, n - 1))))
+    regions = tuple(Region(x, frozenset({"a"} if x in a_at else ()) | frozenset(
+        {"b"} if x in b_at else ())) for x in names)
+    edges: dict[tuple[str, str], Edge] = {}
+
+    def add(s: str, t: str, cost: int, door: str | None, twoway: bool) -> None:
+        for pair in [(s, t), (t, s)] if twoway else [(s, t)]:
+            edges.setdefault(pair, Edge(pair[0], pair[1], cost, door))
+
+    for i in range(1, n):
+        add(names[rng.randint(max(0, i - 2), i - 1)], names[i], rng.randint(2, 8), None,
+            rng.random() < 0.8)
+    for d in [f"d{i}" for i in range(rng.choice([0, 1, 1, 2, 2, 3][:2 * max_doors]))]:
+        for _ in range(rng.choice([1, 1, 2, 3])):
+            for _attempt in range(5):
+                s = rng.choice(names[1:])
+                t = rng.choice(sorted(a_at | b_at) if rng.random() < 0.6 else names)
+                if s != t and (s, t) not in edges:
+                    add(s, t, rng.randint(0, 2), d, rng.random() < 0.5)
+                    break
+    for _ in range(rng.randint(0, 2)):
+        s, t = rng.sample(names, 2)
+        add(s, t, rng.randint(2, 8), None, rng.random() < 0.33)
+    edge_list = tuple(edges.values())
+    used = list(dict.fromkeys(e.door for e in edge_list if e.door))
+    doors = tuple(Door(d, frozenset(rng.sample(names, rng.randint(0, 1)))) for d in used)
+    patterns: list[Pattern] = []
+    for x in names[1:]:
+        out = [e.target for e in edge_list if e.source == x]
+        if (patterns or not out or any(e.door for e in edge_list if e.source == x)
+                or rng.random() > 0.3):
+            continue
+        options = [set(rng.sample(out, rng.randint(1, len(out)))) for _ in range(rng.randint(2, 3))]
+        options[-1] |= set(out) - set().union(*options)
+        unique = tuple(dict.fromkeys(frozenset(o) for o in options))
+        if len(unique) > 1:
+            patterns.append(Pattern(x, unique))
+    return World("shortcut", regions, "r0", edge_list, doors, tuple(patterns), rng.choice(SHORTCUT_TASKS))

@@ -120,14 +120,18 @@ class SymbolicEngine:
 
     # ----- exact evaluation of a positional strategy -------------------------------------------
     def evaluate(self, strategy: SymbolicStrategy) -> Evaluation:
-        moves = {w: m & strategy.relation for w, m in self.arena.moves.items()}
+        """Regret, worst- and best-case cost of a strategy: the games where the agent has no
+        choice, on the vertices the strategy visits (their values only depend on each other)."""
+        visited = self.arena.reachable(self.initial, strategy.relation)
+        moves = {w: m & strategy.relation & visited for w, m in self.arena.moves.items()}
         terminal, values = self._regret_terminal()
-        regret = value_layers(self.arena, terminal, values, moves=moves, stop=self.initial)
+        regret = value_layers(self.arena, lambda c: terminal(c) & visited, values, moves=moves,
+                              stop=self.initial)
         if (self.initial & ~regret.final) != self.bdd.false:
             return Evaluation(False, None, None, None, None, self._failure(strategy, regret.final))
-        terminal, values = self._cost_terminal()
-        worst = value_layers(self.arena, terminal, values, moves=moves, stop=self.initial)
-        best = value_layers(self.arena, terminal, values, reveal="some", moves=moves,
+        accepting = self.enc.accepting & visited
+        worst = value_layers(self.arena, lambda c: accepting, [0], moves=moves, stop=self.initial)
+        best = value_layers(self.arena, lambda c: accepting, [0], reveal="some", moves=moves,
                             stop=self.initial)
         best_case = min(best.value_of(self.enc.knowledge(k) & self._start_vertex())
                         for k in self._initial_knowledges())

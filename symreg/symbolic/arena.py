@@ -21,6 +21,7 @@ class Reveal:
     """One hidden fact as the arena sees it: where it is revealed, its bits, its valid codes."""
 
     where: object        # BDD over x: the regions that reveal the fact
+    fresh: object        # where & not known: arriving there reveals it now
     known: str
     values: list
     domain: object       # BDD over the value bits: codes inside the domain
@@ -59,23 +60,25 @@ class SymbolicArena:
             where = bdd.false
             for r in fact.revealed_at:
                 where |= enc.region(r)
-            self.reveals.append(Reveal(where, L.known[f], list(L.value[f]),
-                                       enc.below(L.value[f], len(fact.domain))))
+            self.reveals.append(Reveal(where, where & ~bdd.var(L.known[f]), L.known[f],
+                                       list(L.value[f]), enc.below(L.value[f], len(fact.domain))))
 
     def reveal_all(self, z):
         """{(x, q, K) : every way the facts seen at x may be revealed leads into z}."""
         bdd = self.enc.bdd
         for r in self.reveals:
-            fresh = r.where & ~bdd.var(r.known)
-            z = (fresh & bdd.or_forall(~r.domain, bdd.let({r.known: True}, z), r.values)) | (~fresh & z)
+            after = bdd.let({r.known: True}, z)
+            after = (bdd.forall(r.values, after) if r.domain == bdd.true
+                     else bdd.or_forall(~r.domain, after, r.values))
+            z = bdd.ite(r.fresh, after, z)
         return z & self.enc.invariant
 
     def reveal_some(self, z):
         """{(x, q, K) : some way the facts seen at x may be revealed leads into z}."""
         bdd = self.enc.bdd
         for r in self.reveals:
-            fresh = r.where & ~bdd.var(r.known)
-            z = (fresh & bdd.and_exists(r.domain, bdd.let({r.known: True}, z), r.values)) | (~fresh & z)
+            after = bdd.and_exists(r.domain, bdd.let({r.known: True}, z), r.values)
+            z = bdd.ite(r.fresh, after, z)
         return z & self.enc.invariant
 
     def post(self, z, relation):
@@ -117,18 +120,26 @@ class SymbolicArena:
 
     def pre(self, z, w: int, reveal: str = "all", moves=None):
         """Non-accepting (x, q, K) with a cost-w move into z (CPre_w when reveal is "all")."""
+        return self.pre_of_target(self.target(z, reveal), w, moves)
+
+    def pre_of_target(self, target, w: int, moves=None):
+        """As ``pre``, from z already seen from the mover (``target``)."""
         moves = self.moves if moves is None else moves
         if w not in moves:
             return self.enc.bdd.false
-        u = self.enc.bdd.and_exists(moves[w], self.target(z, reveal), self.enc.next_vars)
+        u = self.enc.bdd.and_exists(moves[w], target, self.enc.next_vars)
         return u & self.not_accepting
 
     def into(self, z, w: int, reveal: str = "all", moves=None):
         """The cost-w moves (x, q, K, x', q') into z themselves, for strategy extraction."""
+        return self.into_target(self.target(z, reveal), w, moves)
+
+    def into_target(self, target, w: int, moves=None):
+        """As ``into``, from z already seen from the mover (``target``)."""
         moves = self.moves if moves is None else moves
         if w not in moves:
             return self.enc.bdd.false
-        return moves[w] & self.target(z, reveal) & self.not_accepting
+        return moves[w] & target & self.not_accepting
 
     @cached_property
     def not_accepting(self):

@@ -55,6 +55,9 @@ class Backend:
     def let(self, mapping: dict, u):
         return self.manager.let(mapping, u)
 
+    def ite(self, g, u, v):
+        return self.manager.ite(g, u, v)
+
     def exist(self, names, u):
         return self.manager.exist(names, u)
 

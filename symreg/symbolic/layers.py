@@ -25,6 +25,7 @@ class Layers:
     values: list = field(default_factory=list)   # ascending, the values where D changes
     sets: list = field(default_factory=list)     # D_c for each value
     ranks: list = field(default_factory=list)    # per layer: the new vertices of each iterate
+    targets: list = field(default_factory=list)  # per layer: D_c seen from the mover
     false: object = None
 
     def at(self, c):
@@ -54,17 +55,24 @@ def value_layers(arena: SymbolicArena, terminal: Callable, terminal_values: list
     """The min-max (reveal "all"), cooperative ("some") or fixed-world ("none") value layers.
 
     ``terminal(c)`` is the set of terminal vertices whose payoff is <= c (increasing in c);
-    ``terminal_values`` the payoffs that occur. ``step(z, w)`` defaults to the predecessor
-    ``arena.pre``; the forward search of ``best.py`` passes a successor instead. Stops early
-    once ``stop`` is inside a layer.
+    ``terminal_values`` the payoffs that occur. ``step(target, w)`` maps a layer seen from the
+    mover (``arena.target``, computed once per layer and shared by every edge cost) to its
+    predecessors; the forward search of ``best.py`` passes a successor function instead.
+    Stops early once ``stop`` is inside a layer.
     """
     bdd = arena.enc.bdd
     moves = arena.moves if moves is None else moves
     if step is None:
         def step(z, w):
-            return arena.pre(z, w, reveal, moves)
+            return arena.pre_of_target(arena.target(z, reveal), w, moves)
+        seen = lambda z: arena.target(z, reveal)  # noqa: E731
+        step_seen = lambda t, w: arena.pre_of_target(t, w, moves)  # noqa: E731
+    else:
+        seen = lambda z: z  # noqa: E731
+        step_seen = step
     positive = [w for w in sorted(moves) if w > 0]
     layers = Layers(false=bdd.false)
+    targets = layers.targets    # each layer seen from the mover, computed once
     heap = sorted(set(terminal_values))
     done = set()
     d = bdd.false
@@ -75,9 +83,9 @@ def value_layers(arena: SymbolicArena, terminal: Callable, terminal_values: list
         done.add(c)
         z = d | terminal(c)
         for w in positive:
-            below = layers.at(c - w)
-            if below != bdd.false:
-                z |= step(below, w)
+            i = bisect.bisect_right(layers.values, c - w)
+            if i:
+                z |= step_seen(targets[i - 1], w)
         ranks = [z & ~d]
         if 0 in moves:
             while True:
@@ -91,6 +99,7 @@ def value_layers(arena: SymbolicArena, terminal: Callable, terminal_values: list
         layers.values.append(c)
         layers.sets.append(z)
         layers.ranks.append(ranks)
+        targets.append(seen(z))
         d = z
         if progress:
             progress(c)
@@ -130,9 +139,9 @@ def extract(arena: SymbolicArena, layers: Layers, reveal: str = "all", moves=Non
         before = layers.sets[i - 1] if i else bdd.false
         good = bdd.false
         for w in positive:
-            below = layers.at(c - w)
-            if below != bdd.false:
-                good |= arena.into(below, w, reveal, moves)
+            j = bisect.bisect_right(layers.values, c - w)
+            if j:
+                good |= arena.into_target(layers.targets[j - 1], w, moves)
         z = before | layers.ranks[i][0]
         s |= layers.ranks[i][0] & good
         for new in layers.ranks[i][1:]:
