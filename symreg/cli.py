@@ -5,13 +5,16 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import sys
+from contextlib import contextmanager
 from pathlib import Path
 
 from . import __version__
-from .errors import SymregError
+from .errors import ResourceLimit, SymregError
 from .export import FORMATS, export_to
 from .parser import load
+from .progress import Progress
 from .strategy import read as read_strategy
 from .strategy import save
 from .report import format_comparison, format_run, format_solution
@@ -24,7 +27,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = _arguments()
     args = parser.parse_args(argv)
     try:
-        return args.run(args)
+        with _time_limit(getattr(args, "timeout", None)):
+            return args.run(args)
     except SymregError as error:
         print(error, file=sys.stderr)
         return EXIT_ERROR
@@ -61,10 +65,37 @@ def _dfa(args) -> int:
     return EXIT_OK
 
 
+def _engine(args, spec):
+    """The engine the options ask for, with its progress bars and memory limit."""
+    max_memory = int(args.max_memory * 2**20) if args.max_memory else None
+    return make_engine(spec, args.engine, args.backend, Progress.for_terminal(args.quiet),
+                       max_memory)
+
+
+@contextmanager
+def _time_limit(seconds: float | None):
+    """--timeout: a plain error once the wall-clock time is up (checked between BDD
+    operations, which Python cannot interrupt)."""
+    if not seconds:
+        yield
+        return
+
+    def expire(signum, frame):
+        raise ResourceLimit(f"the time limit of {seconds:g} s was reached")
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
 def _solve(args) -> int:
     spec = _load(args.spec)
     _refuse_overwriting(args.output, args.spec)
-    engine = make_engine(spec, args.engine, args.backend)
+    engine = _engine(args, spec)
     solution = engine.solve(args.method)
     if args.output and solution.strategy is not None:
         save(solution, engine, args.output)
@@ -78,13 +109,17 @@ def _solve(args) -> int:
 def _simulate(args) -> int:
     spec = _load(args.spec)
     if args.strategy:
-        run = simulate_strategy_file(spec, args.env, args.strategy, args.engine, args.backend)
+        run = simulate_strategy_file(spec, args.env, args.strategy, _engine(args, spec),
+                                     args.backend)
         solution = None
     else:
-        solution, run = simulate(spec, args.env, args.method, args.engine, args.backend)
+        solution, run = simulate(spec, args.env, args.method, _engine(args, spec))
     if run is None:
         print(format_solution(solution), file=sys.stderr)
         return EXIT_UNWINNABLE
+    if args.plot:
+        from .plot import plot_run
+        plot_run(spec.world, run, args.plot, method=None if args.strategy else args.method)
     if args.json:
         print(json.dumps(run.to_json(), indent=2))
     else:
@@ -94,7 +129,10 @@ def _simulate(args) -> int:
 
 def _compare(args) -> int:
     spec = _load(args.spec)
-    rows = compare(spec, engine=args.engine, backend=args.backend)
+    rows = compare(spec, engine=_engine(args, spec))
+    if args.plot:
+        from .plot import plot_comparison
+        plot_comparison(rows, args.plot)
     if args.json:
         print(json.dumps([r.to_json() for r in rows], indent=2))
     else:
@@ -159,6 +197,16 @@ def _bench(args) -> int:
     return EXIT_OK
 
 
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not value > 0 or value != value or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a positive number")
+    return value
+
+
 def _engine_options(p: argparse.ArgumentParser, method: bool = True) -> None:
     if method:
         p.add_argument("--method", choices=METHODS, default="exact",
@@ -168,6 +216,11 @@ def _engine_options(p: argparse.ArgumentParser, method: bool = True) -> None:
     p.add_argument("--backend", choices=("cudd", "autoref"), default="cudd",
                    help="BDD package of the symbolic engine")
     p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--quiet", action="store_true", help="no progress bars on stderr")
+    p.add_argument("--timeout", type=_positive, metavar="S",
+                   help="give up (exit 2, no output file) after S seconds")
+    p.add_argument("--max-memory", type=_positive, metavar="MiB",
+                   help="CUDD's memory limit; reaching it is an error (exit 2)")
 
 
 def _arguments() -> argparse.ArgumentParser:
@@ -195,6 +248,7 @@ def _arguments() -> argparse.ArgumentParser:
     p.add_argument("--env", required=True, metavar="NAME", help="a named environment of the spec")
     p.add_argument("--strategy", metavar="FILE",
                    help="execute this strategy file instead of solving")
+    p.add_argument("--plot", metavar="FILE", help="draw the run over the map (PNG)")
     _engine_options(p)
     p.set_defaults(run=_simulate)
 
@@ -206,6 +260,7 @@ def _arguments() -> argparse.ArgumentParser:
 
     p = sub.add_parser("compare", help="all methods side by side")
     p.add_argument("spec", metavar="SPEC")
+    p.add_argument("--plot", metavar="FILE", help="bar chart of the methods (PNG)")
     _engine_options(p, method=False)
     p.set_defaults(run=_compare)
 

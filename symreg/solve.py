@@ -13,27 +13,36 @@ from typing import Iterable, Optional
 
 from .errors import SymregError
 from .parser import Spec
+from .progress import SILENT, Progress
 from .result import Run, Solution
 
 METHODS = ("exact", "paper", "worst-case", "optimistic")
 ENGINES = ("symbolic", "explicit")
 
 
-def make_engine(spec: Spec, engine: str = "symbolic", backend: str = "cudd"):
+def make_engine(spec: Spec, engine: str = "symbolic", backend: str = "cudd",
+                progress: Progress = SILENT, max_memory: Optional[int] = None):
+    """The engine for a spec; ``progress`` and ``max_memory`` (bytes, CUDD's limit) concern
+    the symbolic engine only."""
     if engine == "explicit":
         from .explicit import ExplicitEngine
         return ExplicitEngine(spec)
     if engine == "symbolic":
         from .symbolic import SymbolicEngine
-        return SymbolicEngine(spec, backend=backend)
+        return SymbolicEngine(spec, backend=backend, progress=progress, max_memory=max_memory)
     raise SymregError(f"unknown engine {engine!r}; choose one of {', '.join(ENGINES)}")
 
 
-def solve(spec: Spec, method: str = "exact", engine: str = "symbolic",
-          backend: str = "cudd") -> Solution:
+def _engine(spec: Spec, engine, backend: str):
+    """An engine object as given, or made from its name."""
+    return make_engine(spec, engine, backend) if isinstance(engine, str) else engine
+
+
+def solve(spec: Spec, method: str = "exact", engine="symbolic", backend: str = "cudd") -> Solution:
+    """``engine`` is "symbolic", "explicit" or an engine made by ``make_engine``."""
     if method not in METHODS:
         raise SymregError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
-    return make_engine(spec, engine, backend).solve(method)
+    return _engine(spec, engine, backend).solve(method)
 
 
 def environment_values(spec: Spec, name: str) -> tuple[int, ...]:
@@ -72,10 +81,10 @@ class Comparison:
                 "claimed_regret": s.get("claimed_regret"), "seconds": s["seconds"]}
 
 
-def compare(spec: Spec, methods: Iterable[str] = METHODS, engine: str = "symbolic",
+def compare(spec: Spec, methods: Iterable[str] = METHODS, engine="symbolic",
             backend: str = "cudd", limit: int = 1000, seed: int = 0) -> list[Comparison]:
     """Every method on one spec: exact regret, costs over (a sample of) all environments."""
-    eng = make_engine(spec, engine, backend)
+    eng = _engine(spec, engine, backend)
     worlds = sample_environments(spec, limit, seed)
     rows = []
     for method in methods:
@@ -94,16 +103,16 @@ def compare(spec: Spec, methods: Iterable[str] = METHODS, engine: str = "symboli
     return rows
 
 
-def simulate(spec: Spec, env: str, method: str = "exact", engine: str = "symbolic",
+def simulate(spec: Spec, env: str, method: str = "exact", engine="symbolic",
              backend: str = "cudd") -> tuple[Solution, Optional[Run]]:
-    eng = make_engine(spec, engine, backend)
+    eng = _engine(spec, engine, backend)
     solution = eng.solve(method)
     if solution.strategy is None:
         return solution, None
     return solution, eng.run(solution.strategy, environment_values(spec, env), env)
 
 
-def simulate_strategy_file(spec: Spec, env: str, path: str, engine: str = "symbolic",
+def simulate_strategy_file(spec: Spec, env: str, path: str, engine="symbolic",
                            backend: str = "cudd") -> Run:
     """Execute a saved strategy (not the solver) in a named environment."""
     from .strategy import Controller, execute, read
@@ -111,5 +120,5 @@ def simulate_strategy_file(spec: Spec, env: str, path: str, engine: str = "symbo
     file.check_world(spec.world)
     actual = environment_values(spec, env)
     trail, done, cost = execute(Controller(file, backend), spec.world, actual)
-    best = make_engine(spec, engine, backend).best_response_cost(actual)
+    best = _engine(spec, engine, backend).best_response_cost(actual)
     return Run(env, tuple(trail), done, cost, best)

@@ -9,6 +9,7 @@ from typing import Optional
 
 from ..model import CLOSED, Knowledge
 from ..parser import Spec
+from ..progress import SILENT, Progress
 from ..result import Evaluation, Run, Solution, Witness
 from .arena import SymbolicArena
 from .backend import Backend
@@ -34,24 +35,30 @@ class SymbolicStrategy:
 class SymbolicEngine:
     name = "symbolic"
 
-    def __init__(self, spec: Spec, backend: str = "cudd", progress=None):
+    def __init__(self, spec: Spec, backend: str = "cudd", progress: Progress = SILENT,
+                 max_memory: Optional[int] = None):
         t0 = time.perf_counter()
         self.spec, self.world, self.dfa = spec, spec.world, spec.automaton
-        self.bdd = Backend(backend)
-        self.enc = Encoding(self.world, self.dfa, self.bdd)
-        self.arena = SymbolicArena(self.enc)
+        self.bdd = Backend(backend, max_memory=max_memory)
         self.progress = progress
-        world, enc = self.world, self.enc
-        self.q0 = self.dfa.step(self.dfa.initial, world.labels(world.start))
-        self.initial = self.bdd.false
-        for k in world.reveal(world.no_knowledge, world.start):
-            self.initial |= enc.vertex(world.start, self.q0, k)
-        t1 = time.perf_counter()
-        self.winning = attractor(self.arena, enc.accepting)
-        self.winnable = (self.initial & ~self.winning) == self.bdd.false
-        t2 = time.perf_counter()
-        self.best = best_response(self.arena, self.winning, self.initial) if self.winnable else None
-        t3 = time.perf_counter()
+        with self.bdd.guard():
+            self.enc = Encoding(self.world, self.dfa, self.bdd)
+            self.arena = SymbolicArena(self.enc)
+            world, enc = self.world, self.enc
+            self.q0 = self.dfa.step(self.dfa.initial, world.labels(world.start))
+            self.initial = self.bdd.false
+            for k in world.reveal(world.no_knowledge, world.start):
+                self.initial |= enc.vertex(world.start, self.q0, k)
+            t1 = time.perf_counter()
+            with progress.phase("winning region"):
+                self.winning = attractor(self.arena, enc.accepting)
+            self.winnable = (self.initial & ~self.winning) == self.bdd.false
+            t2 = time.perf_counter()
+            self.best = None
+            if self.winnable:
+                with progress.phase("best response B(K)"):
+                    self.best = best_response(self.arena, self.winning, self.initial)
+            t3 = time.perf_counter()
         self.phases = {"encode": t1 - t0, "winning": t2 - t1, "best_response": t3 - t2}
 
     # ----- terminal payoffs ------------------------------------------------------------------
@@ -66,49 +73,48 @@ class SymbolicEngine:
 
     # ----- methods ---------------------------------------------------------------------------
     def solve(self, method: str) -> Solution:
+        with self.bdd.guard():
+            return self._solve(method)
+
+    def _solve(self, method: str) -> Solution:
         start = time.perf_counter()
         if not self.winnable:
             return Solution(self.world.name, method, self.name, False, None, None,
                             reason=self.unwinnable_reason(), seconds=sum(self.phases.values()),
                             stats=self._stats({}))
-        claimed, extra = None, {}
-        if method == "exact":
-            terminal, values = self._regret_terminal()
-            layers = value_layers(self.arena, terminal, values, stop=self.initial)
-            relation = extract(self.arena, layers)
-            extra["layers"] = len(layers.values)
-        elif method == "worst-case":
-            terminal, values = self._cost_terminal()
-            layers = value_layers(self.arena, terminal, values, stop=self.initial)
-            relation = extract(self.arena, layers)
-            extra["layers"] = len(layers.values)
-        elif method == "optimistic":
-            terminal, values = self._cost_terminal()
-            moves = self.arena.optimistic_moves
-            layers = value_layers(self.arena, terminal, values, reveal="none", moves=moves)
-            relation = extract(self.arena, layers, reveal="none", moves=moves)
-            relation &= self.bdd.exist(list(self.enc.layout.qp), self._any_move())
-            extra["layers"] = len(layers.values)
-        elif method == "paper":
-            result = algorithm1(self.arena, self.initial)
-            relation, claimed = result.relation, result.claimed_regret
-            extra.update(iterations=result.iterations, converged=result.converged,
-                         layers=result.layers)
-        else:
-            raise ValueError(f"unknown method {method!r}")
+        with self.progress.phase(f"{method} strategy"):
+            relation, claimed, extra = self._synthesize(method)
         t1 = time.perf_counter()
         strategy = SymbolicStrategy(self.enc, relation)
-        evaluation = self.evaluate(strategy)
+        with self.progress.phase("exact evaluation"):
+            evaluation = self.evaluate(strategy)
         t2 = time.perf_counter()
         phases = dict(self.phases, synthesis=t1 - start, evaluation=t2 - t1)
         return Solution(self.world.name, method, self.name, True, evaluation, strategy, claimed,
                         None, sum(phases.values()), self._stats(dict(extra, phases=phases)))
 
-    def _any_move(self):
-        u = self.bdd.false
-        for m in self.arena.moves.values():
-            u |= m
-        return u
+    def _synthesize(self, method: str) -> tuple:
+        """(strategy relation, the paper's claimed regret or None, statistics)."""
+        layer = self.progress.layer
+        if method in ("exact", "worst-case"):
+            terminal, values = (self._regret_terminal() if method == "exact"
+                                else self._cost_terminal())
+            layers = value_layers(self.arena, terminal, values, stop=self.initial, progress=layer)
+            return extract(self.arena, layers), None, {"layers": len(layers.values)}
+        if method == "optimistic":
+            terminal, values = self._cost_terminal()
+            moves = self.arena.optimistic_moves
+            layers = value_layers(self.arena, terminal, values, reveal="none", moves=moves,
+                                  progress=layer)
+            relation = extract(self.arena, layers, reveal="none", moves=moves)
+            relation &= self.bdd.exist(list(self.enc.layout.qp), self.arena.every_move)
+            return relation, None, {"layers": len(layers.values)}
+        if method == "paper":
+            result = algorithm1(self.arena, self.initial)
+            return result.relation, result.claimed_regret, {
+                "iterations": result.iterations, "converged": result.converged,
+                "layers": result.layers}
+        raise ValueError(f"unknown method {method!r}")
 
     def _stats(self, extra: dict) -> dict:
         stats = {"b_method": self.best.method if self.best else None,

@@ -95,12 +95,18 @@ class SymbolicArena:
             z = (~r.where & z) | (r.where & bdd.var(r.known) & (already | (unknown & r.domain)))
         return z & enc.invariant
 
+    @cached_property
+    def every_move(self):
+        """The moves of every cost, as one relation."""
+        u = self.enc.bdd.false
+        for m in self.moves.values():
+            u |= m
+        return u
+
     def reachable(self, initial, strategy=None):
         """The agent vertices reachable from ``initial``: the arena's reachable part, or the
         part a strategy S(x, q, K, x') visits."""
-        every = self.enc.bdd.false
-        for m in self.moves.values():
-            every |= m if strategy is None else m & strategy
+        every = self.every_move if strategy is None else self.every_move & strategy
         z = initial
         while True:
             z2 = z | self.post(z, every)

@@ -7,14 +7,17 @@ and both give identical results (tests run every algorithm on both).
 from __future__ import annotations
 
 import warnings
+from contextlib import contextmanager
 from typing import Iterable, Optional
 
-from ..errors import SymregError
+from ..errors import ResourceLimit, SymregError
 
 BACKENDS = ("cudd", "autoref")
 
 
 class Backend:
+    """``max_memory`` (bytes) is CUDD's limit; reaching it is a ResourceLimit (``guard``)."""
+
     def __init__(self, name: str = "cudd", max_memory: Optional[int] = None, reorder: bool = False):
         if name == "cudd":
             import dd.cudd as module
@@ -30,7 +33,22 @@ class Backend:
             self._and_exists = self._or_forall = None
         else:
             raise SymregError(f"unknown BDD backend {name!r}; choose one of {', '.join(BACKENDS)}")
-        self.name, self.reorder = name, reorder
+        self.name, self.reorder, self.max_memory = name, reorder, max_memory
+
+    @contextmanager
+    def guard(self):
+        """Turn CUDD's failure at its memory limit (dd raises ValueError on a NULL node) and
+        Python's MemoryError into one plain ResourceLimit."""
+        try:
+            yield
+        except MemoryError:
+            raise ResourceLimit("symreg ran out of memory") from None
+        except ValueError as error:
+            if "NULL" not in str(error):
+                raise
+            limit = f" of {self.max_memory // 2**20} MiB" if self.max_memory else ""
+            raise ResourceLimit(f"the BDD package reached its memory limit{limit}; raise "
+                                "--max-memory or try a smaller world") from None
 
     def declare(self, names: Iterable[str]) -> None:
         self.manager.declare(*names)

@@ -111,14 +111,13 @@ def value_layers(arena: SymbolicArena, terminal: Callable, terminal_values: list
     return layers
 
 
-def attractor(arena: SymbolicArena, target, reveal: str = "all", moves=None):
-    """mu Z. target | U_w Pre_w(Z): the winning region when reveal is "all"."""
-    moves = arena.moves if moves is None else moves
+def attractor(arena: SymbolicArena, target, reveal: str = "all"):
+    """mu Z. target | Pre(Z) over the moves of every cost at once: the winning region when
+    reveal is "all" (costs do not matter here, so one relation and one reveal per round)."""
+    every = {0: arena.every_move}
     z = target
     while True:
-        z2 = z
-        for w in moves:
-            z2 |= arena.pre(z2, w, reveal, moves)
+        z2 = z | arena.pre(z, 0, reveal, every)
         if z2 == z:
             return z
         z = z2

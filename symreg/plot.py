@@ -1,0 +1,373 @@
+"""Pictures: a run drawn over its map (in the spirit of the paper's Fig. 3), methods compared.
+
+Headless by construction: the figures are ``matplotlib.figure.Figure`` objects rendered by the
+Agg canvas; pyplot is never imported, so no display is needed and the caller's matplotlib
+backend is left alone. Every PNG is written atomically: rendered into a temporary file in the
+target's directory, then moved over the target with ``os.replace``; on any failure the
+temporary file is removed and the target is untouched.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from pathlib import Path
+from typing import Iterable, Mapping, Optional, Sequence
+
+from .errors import SymregError
+from .model import World
+from .result import Run
+
+RUN_SIZE = (9.0, 9.0)         # inches; at DPI this is the PNG's size in pixels
+COMPARISON_SIZE = (9.0, 5.0)
+DPI = 100
+
+# Fill colours by region kind (the paper's Fig. 2 palette), matched on the name's prefix.
+KIND_COLOURS = (("river", "#9ecae1"), ("bridge", "#4d4d4d"), ("square", "#d9d9d9"),
+                ("park", "#a1d99b"), ("building", "#c9a27e"), ("base", "#ffe066"))
+DEFAULT_FILL = "#eeeeee"
+KNOWN, OPEN_C, CLOSED_C, UNKNOWN_C = "#4d4d4d", "#2ca02c", "#d62728", "#9e9e9e"
+PATH_C = "#1f4e9c"
+
+
+# ----- the map of one run -----------------------------------------------------------------------
+
+def plot_run(world: World, run: Run, path: str | os.PathLike, known=None, *,
+             actual: Optional[Sequence[int]] = None, method: Optional[str] = None,
+             subtitle: Optional[str] = None, figsize: tuple[float, float] = RUN_SIZE,
+             dpi: int = DPI) -> Path:
+    """Draw ``run`` over the map of ``world`` and write it to ``path`` (PNG).
+
+    Regions sit at their ``at`` coordinates (else a spring layout when networkx is importable,
+    else a circle); passages are lines (two-way) or arrows (one-way), known ones solid grey.
+    Gated passages (doors, successor patterns) are green when open and red when closed in the
+    actual environment, and dashed grey when the robot still did not know them at the end of the
+    run. The trajectory is drawn on top with its step numbers.
+
+    ``known``: the facts the robot knows at the end: a knowledge tuple (one entry per fact of
+    ``world.facts``, None when unknown), or an iterable of fact names; by default, every fact
+    revealed at a region of the path. ``actual``: the environment's fact values, by default those
+    of the named environment ``run.environment``. ``method`` (e.g. "exact") is named in the
+    subtitle, which by default lists the path; ``subtitle`` replaces it.
+    """
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
+
+    values = _actual_values(world, run, actual)
+    knows = _known_facts(world, run, known)
+    pos = layout(world)
+    gridded = all(r.at is not None for r in world.regions)
+    half = (0.3 if gridded else 0.22) * _spacing(pos)
+
+    fig = Figure(figsize=figsize, dpi=dpi)
+    ax = fig.add_axes((0.03, 0.1, 0.94, 0.8))
+    ax.set_aspect("equal")
+    ax.axis("off")
+
+    # Passages: one line per pair of opposite edges with the same gate and cost.
+    drawn = set()
+    for e in world.edges:
+        if e in drawn or e.source == e.target:
+            continue
+        back = next((f for f in world.out_edges[e.target] if f.target == e.source
+                     and f.cost == e.cost and f.door == e.door and f not in drawn
+                     and world.gates.get(f, (None,))[0] == world.gates.get(e, (None,))[0]), None)
+        drawn.add(e)
+        if back is not None:
+            drawn.add(back)
+        gate = world.gates.get(e)
+        if gate is None:
+            colour, style, width = KNOWN, "-", 1.6
+        elif gate[0] not in knows:
+            colour, style, width = UNKNOWN_C, (0, (4, 3)), 1.6
+        else:
+            exists = world.exists(e, values) or (back is not None and world.exists(back, values))
+            colour, style, width = (OPEN_C if exists else CLOSED_C), "-", 3.0
+        a, b = pos[e.source], pos[e.target]
+        p, q = _clip(a, b, half), _clip(b, a, half)
+        ax.add_patch(FancyArrowPatch(p, q, arrowstyle="-" if back is not None else "-|>",
+                                     mutation_scale=14, color=colour, linestyle=style,
+                                     linewidth=width, zorder=1, shrinkA=0, shrinkB=0))
+        mid = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
+        if gate is not None and gate[0] in knows and colour == CLOSED_C:
+            ax.plot(*mid, marker="x", color=CLOSED_C, markersize=11, markeredgewidth=2.5, zorder=3)
+        else:
+            ax.text(*mid, str(e.cost), fontsize=8, ha="center", va="center", color="#333333",
+                    zorder=3, bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none"))
+
+    # Regions.
+    for r in world.regions:
+        x, y = pos[r.name]
+        fill = _fill(r.name)
+        dark = fill == "#4d4d4d"
+        ax.add_patch(FancyBboxPatch((x - half, y - half), 2 * half, 2 * half,
+                                    boxstyle=f"round,pad=0,rounding_size={half * 0.25}",
+                                    fc=fill, ec="#333333", lw=1.0, zorder=2))
+        labels = ", ".join(sorted(r.labels))
+        ax.text(x, y + (0.18 * half if labels else 0), r.name, fontsize=9, ha="center",
+                va="center", zorder=6, color="white" if dark else "black", fontweight="bold")
+        if labels:
+            ax.text(x, y - 0.38 * half, labels, fontsize=8, ha="center", va="center", zorder=6,
+                    style="italic", color="#b30000" if dark is False else "white")
+
+    # The trajectory: each leg shifted to the right of its direction, repeated legs further.
+    legs_seen: dict[tuple[str, str], int] = {}
+    steps = list(zip(run.path, run.path[1:]))
+    for i, (u, v) in enumerate(steps, start=1):
+        a, b = pos[u], pos[v]
+        dx, dy = b[0] - a[0], b[1] - a[1]
+        length = math.hypot(dx, dy) or 1.0
+        nx, ny = dy / length, -dx / length
+        n = legs_seen.get((u, v), 0)
+        legs_seen[(u, v)] = n + 1
+        off = half * (0.35 + 0.25 * n)
+        a2 = (a[0] + nx * off, a[1] + ny * off)
+        b2 = (b[0] + nx * off, b[1] + ny * off)
+        p, q = _clip(a2, b2, half * 1.04), _clip(b2, a2, half * 1.04)
+        ax.add_patch(FancyArrowPatch(p, q, arrowstyle="-|>", mutation_scale=16, color=PATH_C,
+                                     linewidth=2.6, zorder=4, shrinkA=0, shrinkB=0))
+        mx, my = (p[0] + q[0]) / 2, (p[1] + q[1]) / 2
+        ax.text(mx, my, str(i), fontsize=8, ha="center", va="center", color="white",
+                fontweight="bold", zorder=5,
+                bbox=dict(boxstyle="circle,pad=0.25", fc=PATH_C, ec="white", lw=1.0))
+    if run.path:
+        sx, sy = pos[run.path[0]]
+        ax.add_patch(FancyBboxPatch((sx - half, sy - half), 2 * half, 2 * half,
+                                    boxstyle=f"round,pad=0,rounding_size={half * 0.25}",
+                                    fc="none", ec=PATH_C, lw=3.0, zorder=3))
+        ex, ey = pos[run.path[-1]]
+        ax.plot(ex + 0.72 * half, ey + 0.72 * half, marker="*", markersize=18, zorder=7,
+                color="#ffb000" if run.reached else CLOSED_C, markeredgecolor="#333333")
+
+    xs = [p[0] for p in pos.values()]
+    ys = [p[1] for p in pos.values()]
+    margin = 1.25 * half
+    ax.set_xlim(min(xs) - margin, max(xs) + margin)
+    ax.set_ylim(min(ys) - margin, max(ys) + margin)
+
+    if run.reached:
+        numbers = (f"cost {run.cost}, best response {run.best_response_cost}, "
+                   f"regret {run.regret}")
+    else:
+        numbers = f"the task is NOT done (cost so far {run.cost})"
+    fig.suptitle(f"{world.name} in environment {run.environment or '(unnamed)'}: {numbers}",
+                 fontsize=13, fontweight="bold", y=0.975)
+    if subtitle is None:
+        subtitle = (f"{method} strategy, " if method else "") + \
+            f"{len(steps)} steps: {' → '.join(run.path)}"
+    fig.text(0.5, 0.925, subtitle,
+             fontsize=9, ha="center", va="center", wrap=True)
+
+    handles = [Line2D([], [], color=PATH_C, lw=2.6, marker=">", label="trajectory (step numbers)"),
+               Line2D([], [], color=KNOWN, lw=1.6, label="known passage (cost)"),
+               Line2D([], [], color=OPEN_C, lw=3.0, label="door open"),
+               Line2D([], [], color=CLOSED_C, lw=3.0, marker="x", markersize=9,
+                      markeredgewidth=2, label="door closed"),
+               Line2D([], [], color=UNKNOWN_C, lw=1.6, ls=(0, (4, 3)),
+                      label="door still unknown to the robot")]
+    fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=9, frameon=False,
+               bbox_to_anchor=(0.5, 0.01))
+    return save_atomic(fig, path)
+
+
+def layout(world: World) -> dict[str, tuple[float, float]]:
+    """Region name -> drawing position: ``at`` coordinates where given, else a layout."""
+    fixed = {r.name: (float(r.at[0]), float(r.at[1])) for r in world.regions if r.at is not None}
+    if len(fixed) == len(world.regions):
+        return fixed
+    try:
+        import networkx as nx
+    except ImportError:
+        return _circle_layout(world, fixed)
+    graph = nx.Graph()
+    graph.add_nodes_from(world.region_names)
+    graph.add_edges_from((e.source, e.target) for e in world.edges if e.source != e.target)
+    for p in world.patterns:
+        for option in p.options:
+            graph.add_edges_from((p.region, t) for t in option if t != p.region)
+    if fixed:
+        scale = max(_extent(fixed.values()), 1.0)
+        pos = nx.spring_layout(graph, pos=dict(fixed), fixed=list(fixed), seed=0,
+                               k=scale / math.sqrt(len(world.regions)))
+    else:
+        pos = nx.spring_layout(graph, seed=0)
+    return {name: (float(p[0]), float(p[1])) for name, p in pos.items()}
+
+
+def _circle_layout(world: World, fixed: dict) -> dict[str, tuple[float, float]]:
+    # Depth-first from the start, so that neighbours tend to sit side by side on the circle.
+    order, todo = [], [world.start]
+    while todo:
+        x = todo.pop()
+        if x not in order:
+            order.append(x)
+            todo.extend(reversed([e.target for e in world.out_edges[x]]))
+    order += [n for n in world.region_names if n not in order]
+    missing = [n for n in order if n not in fixed]
+    if fixed:
+        xs = [p[0] for p in fixed.values()]
+        ys = [p[1] for p in fixed.values()]
+        cx, cy = (min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2
+        radius = max(_extent(fixed.values()), 1.0) * 0.75 + 1.0
+    else:
+        cx = cy = 0.0
+        radius = 1.0
+    pos = dict(fixed)
+    for i, name in enumerate(missing):
+        angle = math.pi / 2 - 2 * math.pi * i / len(missing)
+        pos[name] = (cx + radius * math.cos(angle), cy + radius * math.sin(angle))
+    return pos
+
+
+def _extent(points: Iterable[tuple[float, float]]) -> float:
+    pts = list(points)
+    return max(max(p[0] for p in pts) - min(p[0] for p in pts),
+               max(p[1] for p in pts) - min(p[1] for p in pts))
+
+
+def _spacing(pos: Mapping[str, tuple[float, float]]) -> float:
+    """The smallest distance between two distinct positions (not below 1/20 of the extent)."""
+    pts = list(set(pos.values()))
+    extent = _extent(pts) if len(pts) > 1 else 1.0
+    if len(pts) < 2:
+        return 1.0
+    best = min(math.dist(p, q) for i, p in enumerate(pts) for q in pts[i + 1:])
+    return max(best, extent / 20, 1e-9)
+
+
+def _clip(a: tuple[float, float], b: tuple[float, float], half: float) -> tuple[float, float]:
+    """Where the segment from a's centre towards b leaves a's square of half-width ``half``."""
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    m = max(abs(dx), abs(dy))
+    if m == 0:
+        return a
+    t = min(half / m, 0.5)
+    return (a[0] + t * dx, a[1] + t * dy)
+
+
+def _fill(name: str) -> str:
+    low = name.lower()
+    return next((c for prefix, c in KIND_COLOURS if low.startswith(prefix)), DEFAULT_FILL)
+
+
+def _actual_values(world: World, run: Run, actual) -> tuple[int, ...]:
+    if actual is not None:
+        values = tuple(actual)
+        if len(values) != len(world.facts):
+            raise SymregError(f"the environment has {len(values)} fact values, the world "
+                              f"{len(world.facts)} facts")
+        return values
+    if not world.facts:
+        return ()
+    try:
+        return world.environment(run.environment).values
+    except Exception:  # ModelError: not a named environment
+        raise SymregError(f"{run.environment!r} is not a named environment of {world.name}: "
+                          "pass its fact values as actual=") from None
+
+
+def _known_facts(world: World, run: Run, known) -> frozenset[int]:
+    """Indices of the facts the robot knows at the end of the run."""
+    if known is None:
+        return frozenset(i for x in run.path for i in world.revealed_at.get(x, ()))
+    known = list(known)
+    if len(known) == len(world.facts) and all(k is None or isinstance(k, int) for k in known):
+        return frozenset(i for i, k in enumerate(known) if k is not None)
+    names = set(known)
+    unknown = names - set(world.fact_index)
+    if unknown:
+        raise SymregError(f"unknown facts in known=: {', '.join(sorted(map(str, unknown)))}")
+    return frozenset(world.fact_index[n] for n in names)
+
+
+# ----- the methods compared ---------------------------------------------------------------------
+
+METRICS = (("regret", "regret", "#d62728"), ("worst_case_cost", "worst-case cost", "#4d4d4d"),
+           ("mean_cost", "mean cost", "#1f77b4"))
+
+
+def plot_comparison(rows, path: str | os.PathLike, *, title: Optional[str] = None,
+                    figsize: tuple[float, float] = COMPARISON_SIZE, dpi: int = DPI) -> Path:
+    """Grouped bars of regret, worst-case cost and mean cost per method; writes ``path`` (PNG).
+
+    ``rows``: what ``symreg.solve.compare`` returns (or their ``to_json()`` dicts). A method
+    without a strategy, or whose strategy fails somewhere, is marked under its name, and so is
+    a claimed regret (Algorithm 1's eq. 19) that differs from the exactly evaluated one.
+    """
+    from matplotlib.figure import Figure
+
+    data = [r.to_json() if hasattr(r, "to_json") else dict(r) for r in rows]
+    if not data:
+        raise SymregError("nothing to plot: no methods compared")
+    world = next((r.solution.world for r in rows if hasattr(r, "solution")), None)
+
+    fig = Figure(figsize=figsize, dpi=dpi)
+    ax = fig.add_axes((0.08, 0.17, 0.9, 0.7))
+    width = 0.8 / len(METRICS)
+    top = max([d[k] for d in data for k, _, _ in METRICS
+               if isinstance(d.get(k), (int, float))] or [1])
+    for j, (key, label, colour) in enumerate(METRICS):
+        for i, d in enumerate(data):
+            x = i + (j - (len(METRICS) - 1) / 2) * width
+            value = d.get(key)
+            if isinstance(value, (int, float)):
+                ax.bar(x, value, width * 0.92, color=colour, label=label if i == 0 else None)
+                text = f"{value:g}" if isinstance(value, float) else str(value)
+                ax.text(x, value + top * 0.01, text, ha="center", va="bottom", fontsize=9)
+            else:
+                ax.text(x, top * 0.02, "n/a", ha="center", va="bottom", fontsize=8,
+                        color="#777777", rotation=90)
+    ticks = []
+    for d in data:
+        name = d["method"]
+        if d.get("regret") is None:
+            name += "\n(no guarantee)"
+        elif d.get("failures"):
+            name += f"\n(fails {d['failures']}/{d['environments']})"
+        if d.get("claimed_regret") is not None and d["claimed_regret"] != d.get("regret"):
+            name += f"\n(claims regret {d['claimed_regret']})"
+        ticks.append(name)
+    ax.set_xticks(range(len(data)), ticks, fontsize=10)
+    ax.set_ylim(0, top * 1.15)
+    ax.set_ylabel("cost")
+    ax.spines[["top", "right"]].set_visible(False)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=len(METRICS),
+              frameon=False, fontsize=9)
+    n = next((d.get("environments") for d in data if d.get("environments")), None)
+    over = f" (costs over {n} environments)" if n else ""
+    fig.suptitle(title or f"{world or 'the world'}: methods compared{over}", fontsize=12,
+                 fontweight="bold", y=0.96)
+    return save_atomic(fig, path)
+
+
+# ----- writing ----------------------------------------------------------------------------------
+
+def save_atomic(fig, path: str | os.PathLike) -> Path:
+    """Render ``fig`` as PNG to a temporary file next to ``path``, then move it over ``path``."""
+    target = Path(path)
+    directory = target.parent if str(target.parent) else Path(".")
+    tmp = None
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it private; a PNG is not
+        with os.fdopen(fd, "wb") as out:
+            fig.savefig(out, format="png", dpi=fig.dpi)
+        os.replace(tmp, target)
+        tmp = None
+    except OSError as error:
+        raise SymregError(f"cannot write the plot {target}: {error.strerror or error}") from None
+    finally:
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+    return target
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
