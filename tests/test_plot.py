@@ -1,0 +1,176 @@
+"""symreg.plot: PNGs of the expected size, with or without coordinates, written atomically."""
+
+from __future__ import annotations
+
+import struct
+import sys
+from pathlib import Path
+
+import pytest
+
+from symreg import plot
+from symreg.errors import SymregError
+from symreg.parser import load, parse
+from symreg.result import Run
+from symreg.solve import compare, simulate
+
+FIREFIGHTING = Path(__file__).resolve().parent.parent / "specs" / "firefighting.srg"
+
+NO_COORDINATES = """\
+world plain
+region r0 : base
+region r1, r2, r3, r4
+region r5 : target
+start r0
+edge r0 <-> r1 cost 3
+edge r1 <-> r3 cost 3
+edge r3 <-> r4 cost 2
+edge r4 <-> r5 cost 2
+edge r0 <-> r2 cost 1
+door wall : r2 -> r5 cost 2
+task "F target"
+environment no_wall { wall open }
+environment wall { wall closed }
+"""
+
+
+def png_size(path: Path) -> tuple[int, int]:
+    """Width and height from the PNG signature and its IHDR chunk."""
+    data = path.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+    length, kind = struct.unpack(">I4s", data[8:16])
+    assert kind == b"IHDR" and length == 13
+    return struct.unpack(">II", data[16:24])
+
+
+def expected(figsize, dpi=plot.DPI) -> tuple[int, int]:
+    return round(figsize[0] * dpi), round(figsize[1] * dpi)
+
+
+def leftovers(directory: Path, keep: set[str]) -> list[str]:
+    return sorted(p.name for p in directory.iterdir() if p.name not in keep)
+
+
+@pytest.fixture(scope="module")
+def firefighting():
+    spec = load(FIREFIGHTING)
+    _, run = simulate(spec, "T2", engine="explicit")
+    return spec, run
+
+
+def test_run_with_coordinates(tmp_path, firefighting):
+    spec, run = firefighting
+    out = tmp_path / "t2.png"
+    assert plot.plot_run(spec.world, run, out) == out
+    assert out.stat().st_size > 10_000
+    assert png_size(out) == expected(plot.RUN_SIZE)
+    assert leftovers(tmp_path, {"t2.png"}) == []
+
+
+def test_run_size_and_known_argument(tmp_path, firefighting):
+    spec, run = firefighting
+    out = tmp_path / "small.png"
+    plot.plot_run(spec.world, run, out, known=["door_b3_square2"], figsize=(4, 3), dpi=50)
+    assert png_size(out) == (200, 150)
+    with pytest.raises(SymregError, match="unknown facts"):
+        plot.plot_run(spec.world, run, tmp_path / "bad.png", known=["no_such_door"])
+    assert not (tmp_path / "bad.png").exists()
+
+
+@pytest.mark.parametrize("networkx", [True, False], ids=["spring", "circle"])
+def test_run_without_coordinates(tmp_path, monkeypatch, networkx):
+    if networkx:
+        pytest.importorskip("networkx")
+    else:
+        monkeypatch.setitem(sys.modules, "networkx", None)  # import networkx -> ImportError
+    spec = parse(NO_COORDINATES, "plain.srg")
+    assert all(r.at is None for r in spec.world.regions)
+    pos = plot.layout(spec.world)
+    assert set(pos) == set(spec.world.region_names)
+    assert len(set(pos.values())) == len(pos)  # no two regions on one spot
+    for env in ("wall", "no_wall"):
+        _, run = simulate(spec, env, engine="explicit")
+        out = tmp_path / f"{env}.png"
+        plot.plot_run(spec.world, run, out)
+        assert out.stat().st_size > 5_000
+        assert png_size(out) == expected(plot.RUN_SIZE)
+
+
+def test_run_that_fails_the_task(tmp_path):
+    """A run that does not reach the goal is drawn too (the title says so)."""
+    spec = parse(NO_COORDINATES, "plain.srg")
+    run = Run("wall", ("r0", "r2"), False, 1, None)
+    out = tmp_path / "fail.png"
+    plot.plot_run(spec.world, run, out)
+    assert png_size(out) == expected(plot.RUN_SIZE)
+
+
+def test_unnamed_environment_needs_values(tmp_path):
+    spec = parse(NO_COORDINATES, "plain.srg")
+    run = Run("", ("r0", "r2", "r5"), True, 3, 3)
+    with pytest.raises(SymregError, match="actual="):
+        plot.plot_run(spec.world, run, tmp_path / "x.png")
+    plot.plot_run(spec.world, run, tmp_path / "x.png", actual=(1,))
+    assert png_size(tmp_path / "x.png") == expected(plot.RUN_SIZE)
+
+
+def test_comparison(tmp_path):
+    spec = parse(NO_COORDINATES, "plain.srg")
+    rows = compare(spec, engine="explicit")
+    out = tmp_path / "compare.png"
+    plot.plot_comparison(rows, out)
+    assert out.stat().st_size > 5_000
+    assert png_size(out) == expected(plot.COMPARISON_SIZE)
+    # The JSON rows work as well.
+    plot.plot_comparison([r.to_json() for r in rows], out, figsize=(6, 4), dpi=80)
+    assert png_size(out) == (480, 320)
+    assert leftovers(tmp_path, {"compare.png"}) == []
+
+
+def test_unwritable_target_leaves_nothing(tmp_path, firefighting):
+    spec, run = firefighting
+    missing = tmp_path / "no" / "such" / "dir" / "t2.png"
+    with pytest.raises(SymregError, match="cannot write the plot"):
+        plot.plot_run(spec.world, run, missing)
+    assert not (tmp_path / "no").exists()
+    # A directory in the way: the temporary file is made, then cannot replace the target.
+    blocked = tmp_path / "blocked.png"
+    blocked.mkdir()
+    with pytest.raises(SymregError, match="cannot write the plot"):
+        plot.plot_run(spec.world, run, blocked)
+    assert blocked.is_dir() and list(blocked.iterdir()) == []
+    assert leftovers(tmp_path, {"blocked.png"}) == []
+
+
+def test_failure_while_rendering_keeps_the_old_file(tmp_path, monkeypatch, firefighting):
+    spec, run = firefighting
+    out = tmp_path / "t2.png"
+    out.write_bytes(b"old")
+    from matplotlib.figure import Figure
+
+    def broken(self, fname, **kwargs):
+        fname.write(b"\x89PNG half a picture")
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(Figure, "savefig", broken)
+    with pytest.raises(SymregError, match="No space left"):
+        plot.plot_run(spec.world, run, out)
+    with pytest.raises(SymregError, match="No space left"):
+        plot.plot_comparison([{"method": "exact", "regret": 1, "worst_case_cost": 2,
+                               "mean_cost": 1.5}], out)
+    assert out.read_bytes() == b"old"
+    assert leftovers(tmp_path, {"t2.png"}) == []
+
+
+def test_cli_plots(cli, tmp_path):
+    out = tmp_path / "t1.png"
+    r = cli("simulate", FIREFIGHTING, "--env", "T1", "--engine", "explicit", "--plot", out)
+    assert r.code == 0, r.err
+    assert "building3 park3 square4" in r.out
+    assert png_size(out) == expected(plot.RUN_SIZE)
+    out = tmp_path / "compare.png"
+    r = cli("compare", FIREFIGHTING, "--engine", "explicit", "--plot", out)
+    assert r.code == 0, r.err
+    assert png_size(out) == expected(plot.COMPARISON_SIZE)
+    r = cli("simulate", FIREFIGHTING, "--env", "T1", "--plot", tmp_path / "nope" / "x.png")
+    assert r.code == 2 and "cannot write the plot" in r.err
