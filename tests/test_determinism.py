@@ -1,0 +1,55 @@
+"""The same input gives the same answer: byte-identical strategy files and JSON (apart from
+timings and the BDD package's own statistics) across runs, hash seeds and BDD backends."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+SPECS = sorted(Path(__file__).resolve().parent.parent.joinpath("specs").glob("*.srg"))
+MEASUREMENTS = {"seconds", "phases", "bdd_nodes", "backend", "simulate_seconds"}
+
+
+def run(args: list[str], hash_seed: str) -> str:
+    env = dict(os.environ, PYTHONHASHSEED=hash_seed)
+    result = subprocess.run([sys.executable, "-m", "symreg", *args], capture_output=True,
+                            text=True, env=env, timeout=600)
+    assert result.returncode in (0, 1), result.stderr
+    return result.stdout
+
+
+def without_measurements(text: str):
+    data = json.loads(text)
+    rows = data if isinstance(data, list) else [data]
+    for row in rows:
+        for key in MEASUREMENTS:
+            row.pop(key, None)
+    return data
+
+
+CASES = [(spec, "exact") for spec in SPECS] + [(SPECS[-1], "paper"), (SPECS[-1], "optimistic")]
+
+
+@pytest.mark.parametrize("spec, method", CASES, ids=[f"{s.stem}-{m}" for s, m in CASES])
+def test_solve_is_deterministic(spec, method, tmp_path):
+    outputs, files = [], []
+    for i, (seed, backend) in enumerate([("0", "cudd"), ("1", "autoref"), ("random", "cudd")]):
+        strategy = tmp_path / f"s{i}.json"
+        outputs.append(without_measurements(run(
+            ["solve", str(spec), "--method", method, "--backend", backend, "--json",
+             "-o", str(strategy)], seed)))
+        files.append(strategy.read_bytes())
+    assert all(o == outputs[0] for o in outputs)
+    assert all(f == files[0] for f in files)
+
+
+def test_compare_is_deterministic():
+    spec = str(SPECS[0])
+    first = without_measurements(run(["compare", spec, "--json"], "0"))
+    again = without_measurements(run(["compare", spec, "--json", "--backend", "autoref"], "7"))
+    assert first == again
