@@ -67,7 +67,7 @@ class SymbolicArena:
         """{(x, q, K) : every way the facts seen at x may be revealed leads into z}."""
         bdd = self.enc.bdd
         for r in self.reveals:
-            after = bdd.let({r.known: True}, z)
+            after = bdd.let({r.known: True}, z & r.where)   # only where it is seen: small
             after = (bdd.forall(r.values, after) if r.domain == bdd.true
                      else bdd.or_forall(~r.domain, after, r.values))
             z = bdd.ite(r.fresh, after, z)
@@ -77,7 +77,7 @@ class SymbolicArena:
         """{(x, q, K) : some way the facts seen at x may be revealed leads into z}."""
         bdd = self.enc.bdd
         for r in self.reveals:
-            after = bdd.and_exists(r.domain, bdd.let({r.known: True}, z), r.values)
+            after = bdd.and_exists(r.domain, bdd.let({r.known: True}, z & r.where), r.values)
             z = bdd.ite(r.fresh, after, z)
         return z & self.enc.invariant
 
@@ -90,9 +90,10 @@ class SymbolicArena:
         moved = bdd.and_exists(z & self.not_accepting, relation, list(L.x + L.q))
         z = bdd.let(dict(zip(L.xp + L.qp, L.x + L.q)), moved)
         for r in self.reveals:
-            already = bdd.let({r.known: True}, z)
-            unknown = bdd.exist(r.values, bdd.let({r.known: False}, z))
-            z = (~r.where & z) | (r.where & bdd.var(r.known) & (already | (unknown & r.domain)))
+            here = z & r.where
+            already = bdd.let({r.known: True}, here)
+            unknown = bdd.exist(r.values, bdd.let({r.known: False}, here))
+            z = bdd.ite(r.where, bdd.var(r.known) & (already | (unknown & r.domain)), z)
         return z & enc.invariant
 
     @cached_property
