@@ -32,7 +32,8 @@ from statistics import median
 from typing import Callable, Iterable, Optional
 
 from .errors import SymregError
-from .generate import FAMILIES, capacity, write_atomic
+from .files import atomic_output, write_atomic
+from .generate import FAMILIES, capacity
 
 COLUMNS = ("family", "size", "doors", "seed", "engine", "backend", "method", "status",
            "time_limit", "seconds", "wall_seconds", "peak_rss_mb", "bdd_nodes", "layers",
@@ -466,20 +467,11 @@ def plot(rows: list[dict], path: str | Path, title: Optional[str] = None) -> Non
     ax.legend(fontsize="small", loc="best")
     fig.text(0.01, 0.01, "open markers: median run hit the time limit", fontsize="x-small")
     fig.tight_layout()
-    path = Path(path)
-    directory = path.parent if str(path.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=directory)
-    os.close(fd)
     try:
-        fig.savefig(tmp, dpi=120)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except OSError as error:
-        raise SymregError(f"cannot write {path}: {error.strerror}") from None
+        with atomic_output(path) as out:
+            fig.savefig(out, format="png", dpi=120)
     finally:
         plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)
 
 
 if __name__ == "__main__":

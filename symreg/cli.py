@@ -12,6 +12,7 @@ from pathlib import Path
 
 from . import __version__
 from .errors import ResourceLimit, SymregError
+from .files import write_atomic
 from .export import FORMATS, export_to
 from .parser import load
 from .progress import Progress
@@ -157,7 +158,7 @@ def _refuse_overwriting(output: str | None, source: str) -> None:
 
 
 def _generate(args) -> int:
-    from .generate import city, rooms, write_atomic
+    from .generate import city, rooms
     from .printer import to_srg
 
     if args.family == "city":
@@ -174,7 +175,6 @@ def _generate(args) -> int:
 
 def _bench(args) -> int:
     from .bench import BenchConfig, markdown, plot, read_csv, run_bench, write_csv
-    from .generate import write_atomic
 
     if args.from_csv:
         rows = read_csv(args.from_csv)

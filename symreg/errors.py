@@ -22,8 +22,11 @@ class SpecError(SymregError):
     def render(self, severity: str = "error") -> str:
         text = f"{self.path}:{self.line}:{self.column}: {severity}: {self.message}"
         if self.source_line:
-            printable = self.source_line.expandtabs(1)[:200]
-            text += f"\n    {printable}\n    {' ' * (self.column - 1)}^"
+            # one character per column (tabs and unprintable ones shown as one), and a window
+            # of at most 120 columns around the spot on very long lines
+            shown = "".join(c if c.isprintable() else "?" for c in self.source_line)
+            first = max(0, self.column - 80)
+            text += f"\n    {shown[first:first + 120]}\n    {' ' * (self.column - 1 - first)}^"
         return text
 
 

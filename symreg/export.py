@@ -17,7 +17,8 @@ import tempfile
 from pathlib import Path
 
 from .errors import SymregError
-from .strategy import StrategyFile, from_nodes, write_atomic
+from .files import write_atomic
+from .strategy import StrategyFile, from_nodes
 from .symbolic.backend import Backend
 from .symbolic.encoding import Layout
 

@@ -14,15 +14,11 @@ winnable with every door closed: the uncertain passages are shortcuts over a kno
   enter, although the optimistic shortest path goes through it: there the restriction binds and
   the symbolic engine computes B by forward search (``b_method`` "forward"). Task ``F goal``.
 
-``write_atomic`` writes a file via a temporary file in the same directory and ``os.replace``.
 """
 
 from __future__ import annotations
 
-import os
 import random
-import tempfile
-from pathlib import Path
 
 from .errors import SymregError
 from .model import CLOSED, OPEN, Door, Edge, Environment, Region, World
@@ -233,33 +229,3 @@ def capacity(family: str, size: int) -> int:
 def as_spec(world: World) -> Spec:
     """The world as a checked ``Spec`` (with its task automaton), via its ``.srg`` text."""
     return parse(to_srg(world), f"<{world.name}>", default_name=world.name)
-
-
-def write_atomic(path: str | Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file in the same directory: readers see
-    the old file or the new one, never a half-written one."""
-    path = Path(path)
-    directory = path.parent if str(path.parent) else Path(".")
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
-    except OSError as error:
-        raise SymregError(f"cannot write {path}: {error.strerror}") from None
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp's file is private; give it the usual mode
-        os.replace(tmp, path)
-    except OSError as error:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise SymregError(f"cannot write {path}: {error.strerror}") from None
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise

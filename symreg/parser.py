@@ -8,6 +8,7 @@ are returned, not printed: the library never writes to the terminal.
 from __future__ import annotations
 
 import difflib
+import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 from importlib import resources
@@ -168,12 +169,19 @@ class _Builder:
         for stmt in stmts:
             names, labels, at = stmt.children[1], stmt.children[3], stmt.children[4]
             label_set = frozenset(str(t) for t in labels.children[::2]) if labels else frozenset()
-            point = (float(at.children[2]), float(at.children[4])) if at else None
+            point = self.point(at) if at else None
             for token in names.children[::2]:
                 if token in regions:
                     raise self.at(token, f"region `{token}` is declared twice")
                 regions[str(token)] = Region(str(token), label_set, point)
         return regions
+
+    def point(self, at: Tree) -> tuple[float, float]:
+        x, y = at.children[2], at.children[4]
+        for token in (x, y):
+            if not math.isfinite(float(token)):
+                raise self.at(token, f"coordinate `{token}` is not a finite number")
+        return float(x), float(y)
 
     def region_ref(self, token: Token, regions) -> str:
         if token not in regions:

@@ -11,11 +11,11 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from pathlib import Path
 from typing import Iterable, Mapping, Optional, Sequence
 
 from .errors import SymregError
+from .files import atomic_output
 from .model import World
 from .result import Run
 
@@ -345,29 +345,7 @@ def plot_comparison(rows, path: str | os.PathLike, *, title: Optional[str] = Non
 # ----- writing ----------------------------------------------------------------------------------
 
 def save_atomic(fig, path: str | os.PathLike) -> Path:
-    """Render ``fig`` as PNG to a temporary file next to ``path``, then move it over ``path``."""
-    target = Path(path)
-    directory = target.parent if str(target.parent) else Path(".")
-    tmp = None
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it private; a PNG is not
-        with os.fdopen(fd, "wb") as out:
-            fig.savefig(out, format="png", dpi=fig.dpi)
-        os.replace(tmp, target)
-        tmp = None
-    except OSError as error:
-        raise SymregError(f"cannot write the plot {target}: {error.strerror or error}") from None
-    finally:
-        if tmp is not None:
-            try:
-                os.unlink(tmp)
-            except OSError:
-                pass
-    return target
-
-
-def _umask() -> int:
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
+    """Render ``fig`` as PNG; the target is replaced only once the PNG is complete."""
+    with atomic_output(path) as out:
+        fig.savefig(out, format="png", dpi=fig.dpi)
+    return Path(path)

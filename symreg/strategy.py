@@ -13,13 +13,12 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
 
 from .errors import StrategyFileError, SymregError
+from .files import write_atomic
 from .model import World
 from .symbolic.encoding import Layout
 
@@ -83,20 +82,6 @@ def from_nodes(bdd, nodes: list, roots: dict, order: list[str]) -> dict:
 
 
 # ----- writing ------------------------------------------------------------------------------
-def write_atomic(path: str | Path, data: str | bytes) -> None:
-    """Write to a temporary file beside ``path`` and rename it: never a half-written file."""
-    path = Path(path)
-    mode = "wb" if isinstance(data, bytes) else "w"
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, mode) as f:
-            f.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def save(solution, engine, path: str | Path) -> None:
     """Write the solution's strategy (from either engine) as a strategy file."""
     write_atomic(path, dumps(solution, engine))

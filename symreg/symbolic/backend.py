@@ -71,7 +71,7 @@ class Backend:
         return self.manager.var(name)
 
     def let(self, mapping: dict, u):
-        return self.manager.let(mapping, u)
+        return self.manager.let(mapping, u) if mapping else u
 
     def ite(self, g, u, v):
         return self.manager.ite(g, u, v)
