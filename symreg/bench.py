@@ -11,7 +11,7 @@ time or memory limit the parent reports the peak RSS it last read from ``/proc``
 
 Results: rows (dicts with ``COLUMNS`` plus ``phase_<name>`` columns) to CSV, a markdown summary
 (medians over seeds), a plot of seconds against doors. The only output of this module is one
-progress line per run on stderr (through ``tqdm`` when it is installed).
+progress line per run on stderr (with a ``tqdm`` bar when it is installed and stderr is a terminal).
 """
 
 from __future__ import annotations
@@ -236,6 +236,9 @@ def run_bench(config: BenchConfig, progress: bool = True,
 
 
 def _progress_bar(total: int):
+    """A tqdm bar on a terminal; None (plain lines) when tqdm is missing or stderr is a file."""
+    if not sys.stderr.isatty():
+        return None
     try:
         from tqdm import tqdm
     except ImportError:

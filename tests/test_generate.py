@@ -11,8 +11,9 @@ import pytest
 from symreg.cli import main
 from symreg.errors import SymregError
 from symreg.explicit import ExplicitEngine
+from symreg.files import write_atomic
 from symreg.generate import (as_spec, capacity, city, city_capacity, generate, rooms,
-                             rooms_capacity, write_atomic)
+                             rooms_capacity)
 from symreg.model import World
 from symreg.parser import load, parse
 from symreg.printer import to_srg

@@ -130,13 +130,13 @@ def test_comparison(tmp_path):
 def test_unwritable_target_leaves_nothing(tmp_path, firefighting):
     spec, run = firefighting
     missing = tmp_path / "no" / "such" / "dir" / "t2.png"
-    with pytest.raises(SymregError, match="cannot write the plot"):
+    with pytest.raises(SymregError, match="cannot write .*png"):
         plot.plot_run(spec.world, run, missing)
     assert not (tmp_path / "no").exists()
     # A directory in the way: the temporary file is made, then cannot replace the target.
     blocked = tmp_path / "blocked.png"
     blocked.mkdir()
-    with pytest.raises(SymregError, match="cannot write the plot"):
+    with pytest.raises(SymregError, match="cannot write .*png"):
         plot.plot_run(spec.world, run, blocked)
     assert blocked.is_dir() and list(blocked.iterdir()) == []
     assert leftovers(tmp_path, {"blocked.png"}) == []

@@ -11,6 +11,7 @@ import sys
 from typing import Callable, Optional
 
 from ..model import Knowledge, compatible
+from ..play import play
 from ..result import Evaluation, Run, Witness
 from .arena import INF, Arena, Move, Vertex
 
@@ -98,20 +99,9 @@ def complete(world, k: Knowledge, ku: Optional[Knowledge]) -> tuple[int, ...]:
 
 
 def simulate(arena: Arena, choose: Choose, actual: tuple[int, ...], name: str = "") -> Run:
-    """Run ``choose`` in one actual world; stops on failure (a stop too early, a loop)."""
-    v = arena.initial_in(actual)
-    path, cost, seen = [v[0]], 0, {v}
-    while not arena.accepting(v):
-        m = move_to(arena, v, choose(v))
-        if m is None:
-            break
-        v = arena.outcome_in(m, actual)
-        path.append(v[0])
-        cost += m.cost
-        if v in seen:
-            break
-        seen.add(v)
-    return Run(name, tuple(path), arena.accepting(v), cost, best_response_cost(arena, actual))
+    """Run ``choose`` in one actual world (stops on a stop too early or a loop)."""
+    path, reached, cost = play(arena.world, arena.automaton, choose, actual)
+    return Run(name, path, reached, cost, best_response_cost(arena, actual))
 
 
 def best_response_cost(arena: Arena, actual: tuple[int, ...]) -> Optional[int]:

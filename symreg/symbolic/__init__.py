@@ -7,15 +7,17 @@ import time
 from itertools import islice
 from typing import Optional
 
-from ..model import CLOSED, Knowledge
+from ..model import CLOSED
 from ..parser import Spec
+from ..play import play
 from ..progress import SILENT, Progress
-from ..result import Evaluation, Run, Solution, Witness
+from ..result import Evaluation, Run, Solution
 from .arena import SymbolicArena
 from .backend import Backend
 from .best import best_response
 from .encoding import Encoding
-from .layers import Layers, attractor, extract, value_layers
+from .evaluate import evaluate
+from .layers import attractor, extract, value_layers
 from .paper import algorithm1
 
 
@@ -62,7 +64,7 @@ class SymbolicEngine:
         self.phases = {"encode": t1 - t0, "winning": t2 - t1, "best_response": t3 - t2}
 
     # ----- terminal payoffs ------------------------------------------------------------------
-    def _regret_terminal(self):
+    def regret_terminal(self):
         """Payoff -B(K) at accepting vertices: Term_c = accepting & not Bset_{-c-1}."""
         acc, best = self.enc.accepting, self.best
         return (lambda c: acc & ~best.at(-c - 1)), [-b for b in best.values]
@@ -97,7 +99,7 @@ class SymbolicEngine:
         """(strategy relation, the paper's claimed regret or None, statistics)."""
         layer = self.progress.layer
         if method in ("exact", "worst-case"):
-            terminal, values = (self._regret_terminal() if method == "exact"
+            terminal, values = (self.regret_terminal() if method == "exact"
                                 else self._cost_terminal())
             layers = value_layers(self.arena, terminal, values, stop=self.initial, progress=layer)
             return extract(self.arena, layers), None, {"layers": len(layers.values)}
@@ -124,113 +126,17 @@ class SymbolicEngine:
             stats["phases"] = {k: round(v, 4) for k, v in stats["phases"].items()}
         return stats
 
-    # ----- exact evaluation of a positional strategy -------------------------------------------
     def evaluate(self, strategy: SymbolicStrategy) -> Evaluation:
-        """Regret, worst- and best-case cost of a strategy: the games where the agent has no
-        choice, on the vertices the strategy visits (their values only depend on each other)."""
-        visited = self.arena.reachable(self.initial, strategy.relation)
-        moves = {w: m & strategy.relation & visited for w, m in self.arena.moves.items()}
-        terminal, values = self._regret_terminal()
-        regret = value_layers(self.arena, lambda c: terminal(c) & visited, values, moves=moves,
-                              stop=self.initial)
-        if (self.initial & ~regret.final) != self.bdd.false:
-            return Evaluation(False, None, None, None, None, self._failure(strategy, regret.final))
-        accepting = self.enc.accepting & visited
-        worst = value_layers(self.arena, lambda c: accepting, [0], moves=moves, stop=self.initial)
-        best = value_layers(self.arena, lambda c: accepting, [0], reveal="some", moves=moves,
-                            stop=self.initial)
-        best_case = min(best.value_of(self.enc.knowledge(k) & self._start_vertex())
-                        for k in self._initial_knowledges())
-        return Evaluation(True, regret.values[-1], worst.values[-1], best_case,
-                          self._witness(strategy, regret))
+        return evaluate(self, strategy)
 
-    def _start_vertex(self):
+    def start_vertex(self):
+        """The start region and task stage, whatever the start reveals."""
         return self.enc.region(self.world.start) & self.enc.stage(self.q0)
-
-    def _initial_knowledges(self) -> list[Knowledge]:
-        return list(self.world.reveal(self.world.no_knowledge, self.world.start))
-
-    def _value(self, layers: Layers, x: str, q: int, k: Knowledge):
-        return layers.value_of(self.enc.vertex(x, q, k))
-
-    def _witness(self, strategy: SymbolicStrategy, regret: Layers) -> Witness:
-        """A play attaining the regret: the environment keeps the value at each reveal."""
-        world = self.world
-        v = max(((world.start, self.q0, k) for k in self._initial_knowledges()),
-                key=lambda u: self._value(regret, *u))
-        path, cost = [v[0]], 0
-        while v[1] not in self.dfa.accepting:
-            target = strategy.choose(v)
-            edge = next(e for e in world.out_edges[v[0]] if e.target == target)
-            q2 = self.dfa.step(v[1], world.labels(target))
-            v = max(((target, q2, k) for k in world.reveal(v[2], target)),
-                    key=lambda u: self._value(regret, *u))
-            path.append(target)
-            cost += edge.cost
-        b = self.best.value_of(self.enc.knowledge(v[2]))
-        environment = self._completion(v[2])
-        return Witness(world.describe(environment), tuple(path), cost, b)
-
-    def _completion(self, k: Knowledge) -> tuple[int, ...]:
-        """A world compatible with k attaining B(k): for door worlds T_opt(k) (Fact 3), else
-        the first world compatible with k whose best response costs B(k)."""
-        world = self.world
-        b = self.best.value_of(self.enc.knowledge(k))
-        candidates = ([tuple(v if v is not None else len(f.domain) - 1
-                             for f, v in zip(world.facts, k))]
-                      if self.best.method == "fact3" else
-                      (t for t in world.all_environments()
-                       if all(a is None or a == c for a, c in zip(k, t))))
-        for t in candidates:
-            if self.best.value_of(self.enc.knowledge(t)) == b:
-                return t
-        raise AssertionError("B(k) is attained by a compatible world")
-
-    def _failure(self, strategy: SymbolicStrategy, safe) -> str:
-        """Follow the strategy where the environment keeps it outside the set where it surely
-        succeeds, until it stops or repeats a vertex."""
-        world = self.world
-        v = next((world.start, self.q0, k) for k in self._initial_knowledges()
-                 if (self.enc.vertex(world.start, self.q0, k) & ~safe) != self.bdd.false)
-        seen, path = {v}, [v[0]]
-        while True:
-            target = strategy.choose(v)
-            if target is None:
-                where = self._where(v[2])
-                return f"the strategy stops in {v[0]} before the task is done ({where})"
-            q2 = self.dfa.step(v[1], world.labels(target))
-            v = next((target, q2, k) for k in world.reveal(v[2], target)
-                     if (self.enc.vertex(target, q2, k) & ~safe) != self.bdd.false)
-            path.append(target)
-            if v in seen:
-                return f"the strategy loops: {' '.join(path)} ({self._where(v[2])})"
-            seen.add(v)
-
-    def _where(self, k: Knowledge) -> str:
-        facts = ", ".join(f"{a} {b}" for a, b in self.world.describe(k).items())
-        return f"when {facts}" if facts else "with nothing revealed"
 
     # ----- execution in one world ---------------------------------------------------------
     def run(self, strategy: SymbolicStrategy, actual: tuple[int, ...], name: str = "") -> Run:
-        world = self.world
-        k = next(world.reveal_in(world.no_knowledge, world.start, actual))
-        v = (world.start, self.q0, k)
-        path, cost, seen = [world.start], 0, {v}
-        while v[1] not in self.dfa.accepting:
-            target = strategy.choose(v)
-            edge = next((e for e in world.out_edges[v[0]] if e.target == target
-                         and world.exists(e, v[2])), None)
-            if edge is None:
-                break
-            v = (target, self.dfa.step(v[1], world.labels(target)),
-                 next(world.reveal_in(v[2], target, actual)))
-            path.append(target)
-            cost += edge.cost
-            if v in seen:
-                break
-            seen.add(v)
-        return Run(name, tuple(path), v[1] in self.dfa.accepting, cost,
-                   self.best_response_cost(actual))
+        path, reached, cost = play(self.world, self.dfa, strategy.choose, actual)
+        return Run(name, path, reached, cost, self.best_response_cost(actual))
 
     def best_response_cost(self, actual: tuple[int, ...]) -> Optional[int]:
         """B of complete knowledge: the best winning strategy's cost in this very world."""
@@ -245,7 +151,7 @@ class SymbolicEngine:
         closed = tuple(CLOSED if f.kind == "door" else 0 for f in world.facts)
         reach = value_layers(self.arena, lambda c: self.enc.accepting, [0], reveal="none")
         for actual in [closed, *islice(world.all_environments(), 256)]:
-            point = self._start_vertex() & self.enc.knowledge(actual)
+            point = self.start_vertex() & self.enc.knowledge(actual)
             if (point & reach.final) == self.bdd.false:
                 where = ", ".join(f"{a} {b}" for a, b in world.describe(actual).items())
                 return ("the task cannot be done at all in the environment where "

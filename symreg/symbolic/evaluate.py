@@ -1,0 +1,99 @@
+"""Exact evaluation of a positional strategy S(x, q, K, x') (DESIGN.md, Fact 1), symbolically.
+
+The games where the agent has no choice but S's: the regret layers (terminal payoff -B(K)),
+the worst case (payoff 0, the environment maximising) and the best case (the environment
+cooperating), all on the vertices S visits, whose values only depend on each other. A witness
+play keeps the value at every reveal; a failing strategy is followed where it fails.
+"""
+
+from __future__ import annotations
+
+from ..model import Knowledge
+from ..result import Evaluation, Witness
+from .layers import Layers, value_layers
+
+
+def evaluate(engine, strategy) -> Evaluation:
+    arena, enc, initial = engine.arena, engine.enc, engine.initial
+    visited = arena.reachable(initial, strategy.relation)
+    moves = {w: m & strategy.relation & visited for w, m in arena.moves.items()}
+    terminal, values = engine.regret_terminal()
+    regret = value_layers(arena, lambda c: terminal(c) & visited, values, moves=moves,
+                          stop=initial)
+    if (initial & ~regret.final) != enc.bdd.false:
+        return Evaluation(False, None, None, None, None, _failure(engine, strategy, regret.final))
+    accepting = enc.accepting & visited
+    worst = value_layers(arena, lambda c: accepting, [0], moves=moves, stop=initial)
+    best = value_layers(arena, lambda c: accepting, [0], reveal="some", moves=moves, stop=initial)
+    best_case = min(best.value_of(enc.knowledge(k) & engine.start_vertex())
+                    for k in _initial_knowledges(engine))
+    return Evaluation(True, regret.values[-1], worst.values[-1], best_case,
+                      _witness(engine, strategy, regret))
+
+
+def _initial_knowledges(engine) -> list[Knowledge]:
+    world = engine.world
+    return list(world.reveal(world.no_knowledge, world.start))
+
+
+def _value(engine, layers: Layers, x: str, q: int, k: Knowledge):
+    return layers.value_of(engine.enc.vertex(x, q, k))
+
+
+def _witness(engine, strategy, regret: Layers) -> Witness:
+    """A play attaining the regret: the environment keeps the value at each reveal."""
+    world, dfa = engine.world, engine.dfa
+    v = max(((world.start, engine.q0, k) for k in _initial_knowledges(engine)),
+            key=lambda u: _value(engine, regret, *u))
+    path, cost = [v[0]], 0
+    while v[1] not in dfa.accepting:
+        target = strategy.choose(v)
+        edge = next(e for e in world.out_edges[v[0]] if e.target == target)
+        q2 = dfa.step(v[1], world.labels(target))
+        v = max(((target, q2, k) for k in world.reveal(v[2], target)),
+                key=lambda u: _value(engine, regret, *u))
+        path.append(target)
+        cost += edge.cost
+    b = engine.best.value_of(engine.enc.knowledge(v[2]))
+    return Witness(world.describe(_completion(engine, v[2])), tuple(path), cost, b)
+
+
+def _completion(engine, k: Knowledge) -> tuple[int, ...]:
+    """A world compatible with k attaining B(k): for door worlds T_opt(k) (Fact 3), else the
+    first world compatible with k whose best response costs B(k)."""
+    world, best, enc = engine.world, engine.best, engine.enc
+    b = best.value_of(enc.knowledge(k))
+    candidates = ([tuple(v if v is not None else len(f.domain) - 1 for f, v in zip(world.facts, k))]
+                  if best.method == "fact3" else
+                  (t for t in world.all_environments()
+                   if all(a is None or a == c for a, c in zip(k, t))))
+    for t in candidates:
+        if best.value_of(enc.knowledge(t)) == b:
+            return t
+    raise AssertionError("B(k) is attained by a compatible world")
+
+
+def _failure(engine, strategy, safe) -> str:
+    """Follow the strategy where the environment keeps it outside the set where it surely
+    succeeds, until it stops or repeats a vertex."""
+    world, dfa, enc = engine.world, engine.dfa, engine.enc
+    v = next((world.start, engine.q0, k) for k in _initial_knowledges(engine)
+             if (enc.vertex(world.start, engine.q0, k) & ~safe) != enc.bdd.false)
+    seen, path = {v}, [v[0]]
+    while True:
+        target = strategy.choose(v)
+        if target is None:
+            return (f"the strategy stops in {v[0]} before the task is done "
+                    f"({_where(world, v[2])})")
+        q2 = dfa.step(v[1], world.labels(target))
+        v = next((target, q2, k) for k in world.reveal(v[2], target)
+                 if (enc.vertex(target, q2, k) & ~safe) != enc.bdd.false)
+        path.append(target)
+        if v in seen:
+            return f"the strategy loops: {' '.join(path)} ({_where(world, v[2])})"
+        seen.add(v)
+
+
+def _where(world, k: Knowledge) -> str:
+    facts = ", ".join(f"{a} {b}" for a, b in world.describe(k).items())
+    return f"when {facts}" if facts else "with nothing revealed"
