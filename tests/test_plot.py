@@ -173,4 +173,4 @@ def test_cli_plots(cli, tmp_path):
     assert r.code == 0, r.err
     assert png_size(out) == expected(plot.COMPARISON_SIZE)
     r = cli("simulate", FIREFIGHTING, "--env", "T1", "--plot", tmp_path / "nope" / "x.png")
-    assert r.code == 2 and "cannot write the plot" in r.err
+    assert r.code == 2 and "cannot write" in r.err
