@@ -70,7 +70,7 @@ def _engine(args, spec):
     """The engine the options ask for, with its progress bars and memory limit."""
     max_memory = int(args.max_memory * 2**20) if args.max_memory else None
     return make_engine(spec, args.engine, args.backend, Progress.for_terminal(args.quiet),
-                       max_memory)
+                       max_memory, args.reorder)
 
 
 @contextmanager
@@ -221,6 +221,8 @@ def _engine_options(p: argparse.ArgumentParser, method: bool = True) -> None:
                    help="give up (exit 2, no output file) after S seconds")
     p.add_argument("--max-memory", type=_positive, metavar="MiB",
                    help="CUDD's memory limit; reaching it is an error (exit 2)")
+    p.add_argument("--reorder", action="store_true",
+                   help="CUDD's dynamic variable reordering (fewer nodes, usually slower)")
 
 
 def _arguments() -> argparse.ArgumentParser:

@@ -21,15 +21,17 @@ ENGINES = ("symbolic", "explicit")
 
 
 def make_engine(spec: Spec, engine: str = "symbolic", backend: str = "cudd",
-                progress: Progress = SILENT, max_memory: Optional[int] = None):
-    """The engine for a spec; ``progress`` and ``max_memory`` (bytes, CUDD's limit) concern
-    the symbolic engine only."""
+                progress: Progress = SILENT, max_memory: Optional[int] = None,
+                reorder: bool = False):
+    """The engine for a spec; ``progress``, ``max_memory`` (bytes, CUDD's limit) and
+    ``reorder`` (CUDD's dynamic reordering) concern the symbolic engine only."""
     if engine == "explicit":
         from .explicit import ExplicitEngine
         return ExplicitEngine(spec)
     if engine == "symbolic":
         from .symbolic import SymbolicEngine
-        return SymbolicEngine(spec, backend=backend, progress=progress, max_memory=max_memory)
+        return SymbolicEngine(spec, backend=backend, progress=progress, max_memory=max_memory,
+                              reorder=reorder)
     raise SymregError(f"unknown engine {engine!r}; choose one of {', '.join(ENGINES)}")
 
 

@@ -1,5 +1,6 @@
 """The same input gives the same answer: byte-identical strategy files and JSON (apart from
-timings and the BDD package's own statistics) across runs, hash seeds and BDD backends."""
+timings and the BDD package's own statistics) across runs, hash seeds, BDD backends and CUDD's
+dynamic reordering."""
 
 from __future__ import annotations
 
@@ -38,10 +39,12 @@ CASES = [(spec, "exact") for spec in SPECS] + [(SPECS[-1], "paper"), (SPECS[-1],
 @pytest.mark.parametrize("spec, method", CASES, ids=[f"{s.stem}-{m}" for s, m in CASES])
 def test_solve_is_deterministic(spec, method, tmp_path):
     outputs, files = [], []
-    for i, (seed, backend) in enumerate([("0", "cudd"), ("1", "autoref"), ("random", "cudd")]):
+    for i, (seed, options) in enumerate([("0", ["--backend", "cudd"]),
+                                         ("1", ["--backend", "autoref"]),
+                                         ("random", ["--backend", "cudd", "--reorder"])]):
         strategy = tmp_path / f"s{i}.json"
         outputs.append(without_measurements(run(
-            ["solve", str(spec), "--method", method, "--backend", backend, "--json",
+            ["solve", str(spec), "--method", method, *options, "--json",
              "-o", str(strategy)], seed)))
         files.append(strategy.read_bytes())
     assert all(o == outputs[0] for o in outputs)

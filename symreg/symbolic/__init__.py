@@ -38,10 +38,10 @@ class SymbolicEngine:
     name = "symbolic"
 
     def __init__(self, spec: Spec, backend: str = "cudd", progress: Progress = SILENT,
-                 max_memory: Optional[int] = None):
+                 max_memory: Optional[int] = None, reorder: bool = False):
         t0 = time.perf_counter()
         self.spec, self.world, self.dfa = spec, spec.world, spec.automaton
-        self.bdd = Backend(backend, max_memory=max_memory)
+        self.bdd = Backend(backend, max_memory=max_memory, reorder=reorder)
         self.progress = progress
         with self.bdd.guard():
             self.enc = Encoding(self.world, self.dfa, self.bdd)
