@@ -81,7 +81,7 @@ def _time_limit(seconds: float | None):
         yield
         return
 
-    def expire(signum, frame):
+    def expire(*_):
         raise ResourceLimit(f"the time limit of {seconds:g} s was reached")
 
     previous = signal.signal(signal.SIGALRM, expire)

@@ -24,7 +24,8 @@ class SpecError(SymregError):
         if self.source_line:
             # one character per column (tabs and unprintable ones shown as one), and a window
             # of at most 120 columns around the spot on very long lines
-            shown = "".join(c if c.isprintable() else "?" for c in self.source_line)
+            shown = "".join(c if c.isprintable() else " " if c == "\t" else "?"
+                            for c in self.source_line)
             first = max(0, self.column - 80)
             text += f"\n    {shown[first:first + 120]}\n    {' ' * (self.column - 1 - first)}^"
         return text

@@ -31,6 +31,11 @@ environment wall { wall closed }
 """
 
 
+def shown(line: str) -> str:
+    """A source line as an error message shows it: one character per column."""
+    return "".join(c if c.isprintable() else " " if c == "\t" else "?" for c in line)
+
+
 @pytest.fixture
 def expect_error(srg_file, cli):
     def check(text: str, line: int, column: int, points_at: str, *words: str) -> str:
@@ -44,7 +49,7 @@ def expect_error(srg_file, cli):
             assert word in error.message, (word, error.message)
         assert "__ANON" not in error.message
         assert str(error).split("\n") == [f"spec.srg:{line}:{column}: error: {error.message}",
-                                          "    " + source.expandtabs(1),
+                                          "    " + shown(source),
                                           "    " + " " * (column - 1) + "^"]
         path = srg_file(text)
         run = cli("check", path)

@@ -53,8 +53,6 @@ class SymbolicArena:
             self.moves[e.cost] = self.moves.get(e.cost, bdd.false) | (step & exists)
             self.optimistic_moves[e.cost] = self.optimistic_moves.get(e.cost, bdd.false) | (
                 step & optimistic)
-        self.costs = sorted(self.moves)
-        self.positive_costs = [w for w in self.costs if w > 0]
         self.reveals = []
         for f, fact in enumerate(world.facts):
             where = bdd.false

@@ -144,11 +144,6 @@ class Encoding:
                 & self.below(L.q, self.automaton.num_states) & self.invariant_knowledge)
 
     @cached_property
-    def invariant_next(self):
-        return (self.below(self.layout.xp, len(self.world.regions))
-                & self.below(self.layout.qp, self.automaton.num_states))
-
-    @cached_property
     def accepting(self):
         u = self.bdd.false
         for q in self.automaton.accepting:
@@ -170,13 +165,5 @@ class Encoding:
         return self.bdd.let(dict(zip(L.x + L.q, L.xp + L.qp)), u)
 
     # ----- decoding ------------------------------------------------------------------------
-    def decode_int(self, bits, assignment: dict) -> int:
-        return sum(1 << i for i, b in enumerate(bits) if assignment.get(b, False))
-
-    def decode_knowledge(self, assignment: dict) -> Knowledge:
-        L = self.layout
-        return tuple(self.decode_int(L.value[f], assignment) if assignment.get(L.known[f]) else None
-                     for f in range(len(self.world.facts)))
-
     def decode_next_region(self, assignment: dict) -> Optional[str]:
         return self.world.region_names[self.layout.decode_next(assignment)]
