@@ -76,6 +76,7 @@ def evaluate(arena: Arena, best: BestResponse, choose: Choose) -> Evaluation:
         results = [play(v) for v in arena.initial]
     finally:
         sys.setrecursionlimit(limit)
+        del play  # the recursive closure is a reference cycle holding ``choose``
     failed = next((r for r in results if r[0] == "fail"), None)
     if failed:
         return Evaluation(False, None, None, None, None, failed[1])
