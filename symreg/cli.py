@@ -28,7 +28,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = _arguments()
     args = parser.parse_args(argv)
     try:
-        with _time_limit(getattr(args, "timeout", None)):
+        with _time_limit(getattr(args, "time_limit", None)):  # bench has its own per run
             return args.run(args)
     except SymregError as error:
         print(error, file=sys.stderr)
@@ -217,7 +217,7 @@ def _engine_options(p: argparse.ArgumentParser, method: bool = True) -> None:
                    help="BDD package of the symbolic engine")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--quiet", action="store_true", help="no progress bars on stderr")
-    p.add_argument("--timeout", type=_positive, metavar="S",
+    p.add_argument("--timeout", type=_positive, metavar="S", dest="time_limit",
                    help="give up (exit 2, no output file) after S seconds")
     p.add_argument("--max-memory", type=_positive, metavar="MiB",
                    help="CUDD's memory limit; reaching it is an error (exit 2)")
