@@ -103,7 +103,6 @@ def child_run(params: dict) -> dict:
                              params["backend"] if params["backend"] != "-" else "cudd")
         t2 = time.perf_counter()
         solution = engine.solve(params["method"])
-        t3 = time.perf_counter()
         stats = solution.stats
         phases = stats.get("phases")
         if not phases:  # the explicit engine: arena (with its best response) then the method

@@ -268,22 +268,17 @@ def _arguments() -> argparse.ArgumentParser:
 
     p = sub.add_parser("generate", help="print a generated world (.srg): city grid or rooms")
     family = p.add_subparsers(required=True, metavar="FAMILY", dest="family")
-    g = family.add_parser("city", help="a size x size street grid with two-way doors; "
-                                       "firefighting task")
-    g.add_argument("--size", type=int, required=True, metavar="N", help="cells per side (>= 2)")
-    g.add_argument("--doors", type=int, required=True, metavar="K",
-                   help="uncertain streets (at most (N-1)^2)")
-    g.add_argument("--seed", type=int, default=0, metavar="S")
-    g.add_argument("-o", "--output", metavar="FILE", help="write here instead of stdout")
-    g.set_defaults(run=_generate)
-    g = family.add_parser("rooms", help="a corridor with one-way rooms whose exits may be doors; "
-                                        "task F goal")
-    g.add_argument("--rooms", type=int, required=True, metavar="N", help="rooms (>= 1)")
-    g.add_argument("--doors", type=int, required=True, metavar="K",
-                   help="doors among the rooms' passages (at most 3N)")
-    g.add_argument("--seed", type=int, default=0, metavar="S")
-    g.add_argument("-o", "--output", metavar="FILE", help="write here instead of stdout")
-    g.set_defaults(run=_generate)
+    for name, size, size_help, doors_help, text in (
+            ("city", "--size", "cells per side (>= 2)", "uncertain streets (at most (N-1)^2)",
+             "a size x size street grid with two-way doors; firefighting task"),
+            ("rooms", "--rooms", "rooms (>= 1)", "doors among the rooms' passages (at most 3N)",
+             "a corridor with one-way rooms whose exits may be doors; task F goal")):
+        g = family.add_parser(name, help=text)
+        g.add_argument(size, type=int, required=True, metavar="N", help=size_help)
+        g.add_argument("--doors", type=int, required=True, metavar="K", help=doors_help)
+        g.add_argument("--seed", type=int, default=0, metavar="S")
+        g.add_argument("-o", "--output", metavar="FILE", help="write here instead of stdout")
+        g.set_defaults(run=_generate)
 
     p = sub.add_parser("bench", help="the scaling benchmark on generated worlds (one subprocess "
                                      "per run); CSV, markdown table, plot")
