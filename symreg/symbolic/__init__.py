@@ -59,7 +59,8 @@ class SymbolicEngine:
             self.best = None
             if self.winnable:
                 with progress.phase("best response B(K)"):
-                    self.best = best_response(self.arena, self.winning, self.initial)
+                    self.best = best_response(self.arena, self.winning, self.initial,
+                                              self.start_vertex())
             t3 = time.perf_counter()
         self.phases = {"encode": t1 - t0, "winning": t2 - t1, "best_response": t3 - t2}
 

@@ -41,28 +41,22 @@ class BestResponse:
         return self.layers.values
 
 
-def best_response(arena: SymbolicArena, winning, initial) -> BestResponse:
+def best_response(arena: SymbolicArena, winning, initial, start) -> BestResponse:
+    """``initial``: the start's vertices after its revelations; ``start``: the start region
+    and task stage whatever the knowledge."""
     enc = arena.enc
     if all(f.kind == "door" for f in enc.world.facts):
-        fast = _fixed_world(arena, arena.optimistic_moves)
-        up = _fixed_world(arena, _winning_where_standing(arena, winning))
+        fast = _fixed_world(arena, arena.optimistic_moves, start)
+        up = _fixed_world(arena, _winning_where_standing(arena, winning), start)
         if fast.values == up.values and all(a == b for a, b in zip(fast.sets, up.sets)):
             return BestResponse(fast, "fact3")
     return BestResponse(_forward(arena, winning, initial), "forward")
 
 
-def _start(arena: SymbolicArena):
-    enc = arena.enc
-    world = enc.world
-    q0 = enc.automaton.step(enc.automaton.initial, world.labels(world.start))
-    return enc.region(world.start) & enc.stage(q0)
-
-
-def _fixed_world(arena: SymbolicArena, moves) -> Layers:
+def _fixed_world(arena: SymbolicArena, moves, start) -> Layers:
     """Shortest distance from the start to acceptance with K a static parameter."""
     enc = arena.enc
     dist = value_layers(arena, lambda c: enc.accepting, [0], reveal="none", moves=moves)
-    start = _start(arena)
     over_k = Layers(false=enc.bdd.false)
     previous = enc.bdd.false
     for c, d in zip(dist.values, dist.sets):
