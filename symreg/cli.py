@@ -185,9 +185,14 @@ def _bench(args) -> int:
         if not config.runs():
             raise SymregError("no configuration to run: every door count exceeds what its "
                               "size can hold")
-        rows = run_bench(config, progress=not args.quiet)
-        if args.output:
-            write_csv(rows, args.output)
+        done: list[dict] = []
+
+        def keep(row: dict) -> None:  # the CSV so far after every run: a killed bench keeps it
+            done.append(row)
+            if args.output:
+                write_csv(done, args.output)
+
+        rows = run_bench(config, progress=not args.quiet, on_row=keep)
     table = markdown(rows)
     if args.output and not args.from_csv:
         write_atomic(str(Path(args.output).with_suffix(".md")), table)
