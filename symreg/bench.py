@@ -290,9 +290,13 @@ INTS = ("size", "doors", "seed", "bdd_nodes", "layers", "regret", "arena_vertice
 FLOATS = ("seconds", "wall_seconds", "peak_rss_mb", "time_limit", "load_avg")
 
 
+RUN_KEY = ("family", "size", "doors", "seed", "engine", "backend", "method")
+
+
 def read_csv(paths: Iterable[str | Path]) -> list[dict]:
-    """Rows of CSV files written by ``write_csv`` (numbers parsed back)."""
-    rows = []
+    """Rows of CSV files written by ``write_csv`` (numbers parsed back). A run (same family,
+    size, doors, seed, engine, backend, method) found in several files is taken from the last."""
+    rows: dict[tuple, dict] = {}
     for path in paths:
         try:
             text = Path(path).read_text()
@@ -311,10 +315,12 @@ def read_csv(paths: Iterable[str | Path]) -> list[dict]:
                     row[k] = v == "True"
                 else:
                     row[k] = v
-            if not {"family", "size", "doors", "engine", "status"} <= row.keys():
+            if not set(RUN_KEY) | {"status"} <= row.keys():
                 raise SymregError(f"{path} is not a CSV written by symreg bench")
-            rows.append(row)
-    return rows
+            key = tuple(row[k] for k in RUN_KEY)
+            rows.pop(key, None)  # the later file's run, in the later file's place
+            rows[key] = row
+    return list(rows.values())
 
 
 # ----- summaries ---------------------------------------------------------------------------------

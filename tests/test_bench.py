@@ -125,5 +125,10 @@ def test_summary_medians_and_versus_table(tmp_path):
     assert to_csv(again) == to_csv(rows)
     plot(rows, tmp_path / "p.png")
     assert (tmp_path / "p.png").stat().st_size > 0
+    newer = tmp_path / "newer.csv"
+    write_csv([dict(rows[4], status="ok", seconds=50.0, regret=1)], newer)
+    merged = read_csv([path, newer])   # the same run in a later file replaces the earlier one
+    assert len(merged) == len(rows) and merged[-1]["seconds"] == 50.0
+    assert {s["engine"]: s for s in summarize(merged)}["explicit"]["median_seconds"] == 30.0
     with pytest.raises(SymregError, match="cannot read"):
         read_csv([tmp_path / "missing.csv"])
