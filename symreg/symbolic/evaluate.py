@@ -59,18 +59,19 @@ def _witness(engine, strategy, regret: Layers) -> Witness:
 
 
 def _completion(engine, k: Knowledge) -> tuple[int, ...]:
-    """A world compatible with k attaining B(k): for door worlds T_opt(k) (Fact 3), else the
-    first world compatible with k whose best response costs B(k)."""
+    """A whole world compatible with k whose best response costs B(k): symbolically, every
+    fact k does not know is fixed in turn to the largest value that keeps B at B(k) (for door
+    worlds this is T_opt(k), Fact 3). Canonical, so both backends give the same world."""
     world, best, enc = engine.world, engine.best, engine.enc
     b = best.value_of(enc.knowledge(k))
-    candidates = ([tuple(v if v is not None else len(f.domain) - 1 for f, v in zip(world.facts, k))]
-                  if best.method == "fact3" else
-                  (t for t in world.all_environments()
-                   if all(a is None or a == c for a, c in zip(k, t))))
-    for t in candidates:
-        if best.value_of(enc.knowledge(t)) == b:
-            return t
-    raise AssertionError("B(k) is attained by a compatible world")
+    worlds = best.at(b) & enc.invariant_knowledge
+    values = list(k)
+    for f, v in enumerate(k):
+        if v is None:
+            values[f] = next(u for u in reversed(range(len(world.facts[f].domain)))
+                             if (worlds & enc.fact_is(f, u)) != enc.bdd.false)
+        worlds &= enc.fact_is(f, values[f])
+    return tuple(values)
 
 
 def _failure(engine, strategy, safe) -> str:
