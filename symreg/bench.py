@@ -340,9 +340,13 @@ def summarize(rows: list[dict]) -> list[dict]:
         s["runs"] = len(runs)
         s["ok"] = len(ok)
         s["statuses"] = ",".join(sorted({r["status"] for r in runs}))
-        killed = [r.get("time_limit") or r.get("wall_seconds") or 0
-                  for r in runs if r["status"] == "timeout"]
-        s["timeout"] = max(killed) if killed else None
+        # When the median run did not finish: a lower bound on the median, from each run's time
+        # or, for a killed run, its time limit (or how long it ran before a memory kill).
+        bounds = [r["seconds"] if r["status"] == "ok" else
+                  (r.get("time_limit") if r["status"] == "timeout" else None)
+                  or (r.get("wall_seconds") if r["status"] in ("timeout", "memory") else 0) or 0
+                  for r in runs]
+        s["timeout"] = (median(bounds) or None) if len(ok) < len(runs) else None
         s["median_seconds"] = median(r["seconds"] if r["status"] == "ok" else math.inf
                                      for r in runs)
         phases = [k for k in columns(runs) if k.startswith("phase_")]
@@ -433,53 +437,73 @@ def _fmt(x, spec: str) -> str:
 
 # ----- plot --------------------------------------------------------------------------------------
 def plot(rows: list[dict], path: str | Path, title: Optional[str] = None) -> None:
-    """Median seconds against doors (log scale), one line per family, size, engine and backend;
-    a run that did not finish is drawn as an open marker at its time limit."""
+    """Median seconds against doors (log scales): one line per family, size, engine and backend
+    measured at several door counts, and one line per engine through the sizes measured at a
+    single door count each (``--paired`` runs), each point labelled with its size. A
+    configuration whose median run did not finish is an open marker at its time limit."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     summary = summarize(rows)
-    series: dict[tuple, list[dict]] = {}
+    by_size: dict[tuple, list[dict]] = {}
     for s in summary:
-        series.setdefault((s["family"], s["engine"], s["backend"], s["method"], s["size"]),
-                          []).append(s)
-    fig, ax = plt.subplots(figsize=(8, 5.5))
+        by_size.setdefault((s["family"], s["engine"], s["backend"], s["method"], s["size"]),
+                           []).append(s)
+    series: dict[tuple, list[dict]] = {}   # (family, engine, backend, method, size or None)
+    for key, points in by_size.items():
+        series.setdefault(key if len(points) > 1 else key[:4] + (None,), []).extend(points)
+    fig, ax = plt.subplots(figsize=(8.5, 5.5))
     styles = {"explicit": ("s", "--"), "symbolic": ("o", "-")}
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    sizes = sorted({k[4] for k in series})
+    sizes = sorted({k[4] for k in series if k[4] is not None})
     methods = {k[3] for k in series}
-    for key in sorted(series, key=lambda k: (k[1], k[2], k[4])):
+    for key in sorted(series, key=lambda k: (k[1], k[2], k[3], k[4] is None, k[4] or 0)):
         family, engine, backend, method, size = key
-        points = sorted(series[key], key=lambda s: s["doors"])
+        points = sorted(series[key], key=lambda s: (s["doors"], s["size"]))
         marker, line = styles.get(engine, ("^", ":"))
-        color = colors[sizes.index(size) % len(colors)]
+        color = (colors[sizes.index(size) % len(colors)] if size is not None
+                 else "black" if engine == "symbolic" else "grey")
+        where = (_size_name(family, size) if size is not None
+                 else f"{family}, size growing with doors")
         label = (f"{engine}{'/' + backend if backend != '-' else ''}"
-                 f"{' ' + method if len(methods) > 1 else ''}, {family} {size}"
-                 f"{'x' + str(size) if family == 'city' else ' rooms'}")
-        done = [(s["doors"], s["median_seconds"]) for s in points
-                if not math.isinf(s["median_seconds"])]
+                 f"{' ' + method if len(methods) > 1 else ''}, {where}")
+        done = [s for s in points if not math.isinf(s["median_seconds"])]
         if done:
-            ax.plot(*zip(*done), marker=marker, linestyle=line, color=color, label=label)
-        lost = [(s["doors"], s["timeout"]) for s in points
-                if math.isinf(s["median_seconds"]) and s["timeout"]]
+            ax.plot([s["doors"] for s in done], [s["median_seconds"] for s in done],
+                    marker=marker, linestyle=line, color=color, label=label)
+        lost = [s for s in points if math.isinf(s["median_seconds"]) and s["timeout"]]
         if lost:
-            ax.plot(*zip(*lost), marker=marker, linestyle="none", color=color,
-                    markerfacecolor="none", markersize=10,
+            ax.plot([s["doors"] for s in lost], [s["timeout"] for s in lost], marker=marker,
+                    linestyle="none", color=color, markerfacecolor="none", markersize=10,
                     label=None if done else label + " (did not finish)")
+        if size is None:
+            for s in points:
+                y = s["median_seconds"] if not math.isinf(s["median_seconds"]) else s["timeout"]
+                if y:
+                    ax.annotate(_size_name(family, s["size"]), (s["doors"], y),
+                                textcoords="offset points", xytext=(4, -11), fontsize="x-small")
+    doors = [s["doors"] for s in summary if s["doors"] > 0]
+    if doors and max(doors) > 20 * min(doors):
+        ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("unknown doors")
     ax.set_ylabel("seconds (median over seeds)")
     ax.set_title(title or "symreg: exact minimum regret, seconds against doors")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize="small", loc="best")
-    fig.text(0.01, 0.01, "open markers: median run hit the time limit", fontsize="x-small")
+    fig.text(0.01, 0.01, "open markers: the median run hit the time limit (drawn at the limit)",
+             fontsize="x-small")
     fig.tight_layout()
     try:
         with atomic_output(path) as out:
             fig.savefig(out, format="png", dpi=120)
     finally:
         plt.close(fig)
+
+
+def _size_name(family: str, size: int) -> str:
+    return f"{size}x{size}" if family == "city" else f"{size} rooms"
 
 
 if __name__ == "__main__":

@@ -61,6 +61,11 @@ def test_timeout_is_reported_not_raised():
     assert math.isinf(summarize([row])[0]["median_seconds"])
 
 
+def test_a_memory_kill_is_a_lower_bound():
+    row = dict(_row(0, "explicit", 0, status="memory"), wall_seconds=684.2)
+    assert "| 0/1 (memory) | >684 |" in markdown([row])
+
+
 def test_errors_in_the_child_become_rows():
     row = run_one(dict(TINY, method="no-such-method"), timeout=60)
     assert row["status"] == "error"
