@@ -114,7 +114,9 @@ class Backend:
         return int(self.manager.count(u, nvars))
 
     def peak_nodes(self) -> int:
+        """CUDD's peak node count; dd.autoref keeps no statistics, so its current node count."""
+        if self.name == "autoref":
+            return len(self.manager)
         with warnings.catch_warnings():  # dd warns that a key we do not read changed units
             warnings.simplefilter("ignore")
-            stats = self.manager.statistics()
-        return int(stats.get("peak_nodes", stats.get("n_nodes", 0)))
+            return int(self.manager.statistics()["peak_nodes"])
