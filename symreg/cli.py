@@ -217,7 +217,8 @@ def _engine_options(p: argparse.ArgumentParser, method: bool = True) -> None:
         p.add_argument("--method", choices=METHODS, default="exact",
                        help="exact: minimum regret (default); paper: the paper's Algorithm 1; "
                             "worst-case: min-max cost; optimistic: unknown doors assumed open")
-    p.add_argument("--engine", choices=ENGINES, default="symbolic")
+    p.add_argument("--engine", choices=ENGINES, default="auto",
+                   help="auto (default): search for door worlds, symbolic otherwise")
     p.add_argument("--backend", choices=("cudd", "autoref"), default="cudd",
                    help="BDD package of the symbolic engine")
     p.add_argument("--json", action="store_true", help="print JSON")

@@ -8,7 +8,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Optional
+from typing import TYPE_CHECKING, Any, Optional
+
+if TYPE_CHECKING:
+    from .engine import Strategy
 
 
 @dataclass(frozen=True)
@@ -55,14 +58,14 @@ class Run:
                 "best_response_cost": self.best_response_cost, "regret": self.regret}
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Solution:
     world: str
     method: str
     engine: str
     winnable: bool
-    evaluation: Optional[Evaluation]
-    strategy: Any = field(repr=False)  # the engine's strategy object: .choose(vertex) -> region | None
+    evaluation: Optional[Evaluation] = None
+    strategy: Optional["Strategy"] = field(default=None, repr=False)
     claimed_regret: Optional[float] = None
     reason: Optional[str] = None  # why no strategy guarantees the task
     seconds: float = 0.0

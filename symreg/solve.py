@@ -11,20 +11,25 @@ from dataclasses import dataclass
 from statistics import mean
 from typing import Iterable, Optional
 
+from .engine import METHODS, Engine, check_method
 from .errors import SymregError
 from .parser import Spec
 from .progress import SILENT, Progress
 from .result import Run, Solution
 
-METHODS = ("exact", "paper", "worst-case", "optimistic")
-ENGINES = ("symbolic", "explicit")
+ENGINES = ("auto", "symbolic", "search", "explicit")
 
 
-def make_engine(spec: Spec, engine: str = "symbolic", backend: str = "cudd",
+def make_engine(spec: Spec, engine: str = "auto", backend: str = "cudd",
                 progress: Progress = SILENT, max_memory: Optional[int] = None,
-                reorder: bool = False):
-    """The engine for a spec; ``progress``, ``max_memory`` (bytes, CUDD's limit) and
-    ``reorder`` (CUDD's dynamic reordering) concern the symbolic engine only."""
+                reorder: bool = False) -> Engine:
+    """The engine for a spec. ``auto`` is the search engine where it is exact on its own
+    (worlds whose hidden facts are all doors) and the symbolic engine elsewhere.
+    ``max_memory`` is in bytes (CUDD's limit for the symbolic engine, the process's resident
+    size for the search engine); ``backend`` and ``reorder`` concern BDDs only."""
+    if engine == "auto":
+        from .search import supports
+        engine = "search" if supports(spec.world) else "symbolic"
     if engine == "explicit":
         from .explicit import ExplicitEngine
         return ExplicitEngine(spec)
@@ -32,19 +37,20 @@ def make_engine(spec: Spec, engine: str = "symbolic", backend: str = "cudd",
         from .symbolic import SymbolicEngine
         return SymbolicEngine(spec, backend=backend, progress=progress, max_memory=max_memory,
                               reorder=reorder)
+    if engine == "search":
+        from .search import SearchEngine
+        return SearchEngine(spec, backend=backend, progress=progress, max_memory=max_memory)
     raise SymregError(f"unknown engine {engine!r}; choose one of {', '.join(ENGINES)}")
 
 
-def _engine(spec: Spec, engine, backend: str):
+def _engine(spec: Spec, engine, backend: str) -> Engine:
     """An engine object as given, or made from its name."""
     return make_engine(spec, engine, backend) if isinstance(engine, str) else engine
 
 
-def solve(spec: Spec, method: str = "exact", engine="symbolic", backend: str = "cudd") -> Solution:
-    """``engine`` is "symbolic", "explicit" or an engine made by ``make_engine``."""
-    if method not in METHODS:
-        raise SymregError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
-    return _engine(spec, engine, backend).solve(method)
+def solve(spec: Spec, method: str = "exact", engine="auto", backend: str = "cudd") -> Solution:
+    """``engine`` is one of ``ENGINES`` or an engine made by ``make_engine``."""
+    return _engine(spec, engine, backend).solve(check_method(method))
 
 
 def environment_values(spec: Spec, name: str) -> tuple[int, ...]:
@@ -83,7 +89,7 @@ class Comparison:
                 "claimed_regret": s.get("claimed_regret"), "seconds": s["seconds"]}
 
 
-def compare(spec: Spec, methods: Iterable[str] = METHODS, engine="symbolic",
+def compare(spec: Spec, methods: Iterable[str] = METHODS, engine="auto",
             backend: str = "cudd", limit: int = 1000, seed: int = 0) -> list[Comparison]:
     """Every method on one spec: exact regret, costs over (a sample of) all environments."""
     eng = _engine(spec, engine, backend)
@@ -105,7 +111,7 @@ def compare(spec: Spec, methods: Iterable[str] = METHODS, engine="symbolic",
     return rows
 
 
-def simulate(spec: Spec, env: str, method: str = "exact", engine="symbolic",
+def simulate(spec: Spec, env: str, method: str = "exact", engine="auto",
              backend: str = "cudd") -> tuple[Solution, Optional[Run]]:
     eng = _engine(spec, engine, backend)
     solution = eng.solve(method)
@@ -114,7 +120,7 @@ def simulate(spec: Spec, env: str, method: str = "exact", engine="symbolic",
     return solution, eng.run(solution.strategy, environment_values(spec, env), env)
 
 
-def simulate_strategy_file(spec: Spec, env: str, path: str, engine="symbolic",
+def simulate_strategy_file(spec: Spec, env: str, path: str, engine="auto",
                            backend: str = "cudd") -> Run:
     """Execute a saved strategy (not the solver) in a named environment."""
     from .strategy import Controller, execute, read

@@ -20,7 +20,9 @@ from typing import Optional
 from .errors import StrategyFileError, SymregError
 from .files import write_atomic
 from .model import World
-from .symbolic.encoding import Layout
+from .symbolic.arena import SymbolicArena
+from .symbolic.backend import Backend
+from .symbolic.encoding import Encoding, Layout
 
 FORMAT = "symreg-strategy"
 VERSION = 1
@@ -88,24 +90,24 @@ def save(solution, engine, path: str | Path) -> None:
 
 
 def dumps(solution, engine) -> str:
-    from .symbolic import SymbolicEngine
+    """The strategy file's text; the BDDs live in the strategy's own encoding when it has
+    one (symbolic), else in a fresh encoding of the engine's world (no engine is built)."""
     if solution.strategy is None:
         raise SymregError(f"there is no strategy to save: {solution.reason}")
-    symbolic = engine if isinstance(engine, SymbolicEngine) else SymbolicEngine(engine.spec)
-    moves = relation_of(symbolic, solution.strategy)
-    enc, world, dfa = symbolic.enc, symbolic.world, symbolic.dfa
+    world, dfa = engine.spec.world, engine.spec.automaton
+    enc = solution.strategy.encoding or Encoding(world, dfa, Backend())
+    moves = solution.strategy.relation(enc)
     order = list(enc.layout.order)
-    reachable = symbolic.arena.reachable(symbolic.initial, moves)
-    symbolic.bdd.restore_order(order)
-    nodes, roots = to_nodes(symbolic.bdd, {"moves": moves & reachable, "stop": enc.accepting,
-                                           "reachable": reachable}, order)
+    reachable = SymbolicArena(enc).reachable(enc.initial, moves)
+    enc.bdd.restore_order(order)
+    nodes, roots = to_nodes(enc.bdd, {"moves": moves & reachable, "stop": enc.accepting,
+                                      "reachable": reachable}, order)
     doc = {
         "format": FORMAT, "version": VERSION,
         "world": world.name, "model_hash": model_hash(world),
         "method": solution.method,
         "values": {k: solution.to_json().get(k) for k in
                    ("regret", "worst_case_cost", "best_case_cost", "claimed_regret")},
-        "b_method": symbolic.best.method if symbolic.best else None,
         "layout": enc.layout.to_json(),
         "regions": [[r.name, sorted(r.labels)] for r in world.regions],
         "start": world.start,
@@ -116,21 +118,6 @@ def dumps(solution, engine) -> str:
         "bdd": {"nodes": nodes, "roots": roots},
     }
     return json.dumps(doc, sort_keys=True, separators=(",", ":")) + "\n"
-
-
-def relation_of(engine, strategy):
-    """The strategy as a BDD S(x, q, K, x') in ``engine``'s manager (tables are encoded)."""
-    relation = getattr(strategy, "relation", None)
-    if relation is not None and strategy.enc is engine.enc:
-        return relation
-    from .explicit.arena import Arena
-    arena = Arena(engine.world, engine.dfa)
-    s = engine.bdd.false
-    for v in arena.vertices:
-        target = strategy.choose(v)
-        if target is not None and not arena.accepting(v):
-            s |= engine.enc.vertex(*v) & engine.enc.region(target, primed=True)
-    return s
 
 
 # ----- reading ------------------------------------------------------------------------------
@@ -195,7 +182,6 @@ class Controller:
     """
 
     def __init__(self, file: StrategyFile, backend: str = "cudd"):
-        from .symbolic.backend import Backend
         doc = file.doc
         self.file = file
         try:

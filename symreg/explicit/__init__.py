@@ -10,6 +10,7 @@ import time
 from itertools import islice
 from typing import Optional
 
+from ..engine import Method, check_method, relation_by_play
 from ..model import CLOSED
 from ..parser import Spec
 from ..result import Run, Solution
@@ -22,11 +23,16 @@ from .paper import algorithm1
 class TableStrategy:
     """A positional strategy as a table vertex -> next region (None: stop)."""
 
-    def __init__(self, table: dict[Vertex, Optional[str]]):
-        self.table = table
+    encoding = None  # a table, not a BDD: ``relation`` encodes it on demand
+
+    def __init__(self, table: dict[Vertex, Optional[str]], world, automaton):
+        self.table, self.world, self.automaton = table, world, automaton
 
     def choose(self, v: Vertex) -> Optional[str]:
         return self.table.get(v)
+
+    def relation(self, enc):
+        return relation_by_play(self, self.world, self.automaton, enc)
 
 
 class ExplicitEngine:
@@ -43,13 +49,14 @@ class ExplicitEngine:
     def winnable(self) -> bool:
         return all(v in self.arena.winning for v in self.arena.initial)
 
-    def solve(self, method: str) -> Solution:
+    def solve(self, method: Method) -> Solution:
+        check_method(method)
         start = time.perf_counter()
         stats = {"arena_vertices": len(self.arena.moves)}
         claimed = None
         if not self.winnable:
-            return Solution(self.world.name, method, self.name, False, None, None,
-                            reason=self.unwinnable_reason(),
+            return Solution(world=self.world.name, method=method, engine=self.name,
+                            winnable=False, reason=self.unwinnable_reason(),
                             seconds=time.perf_counter() - start + self.build_seconds, stats=stats)
         if method == "exact":
             table = exact(self.arena, self.best)
@@ -57,17 +64,16 @@ class ExplicitEngine:
             table = worst_case(self.arena)
         elif method == "optimistic":
             table = optimistic(self.arena)
-        elif method == "paper":
+        else:  # paper
             result = algorithm1(self.arena)
             table, claimed = result.table, result.claimed_regret
             stats.update(iterations=result.iterations, converged=result.converged)
-        else:
-            raise ValueError(f"unknown method {method!r}")
-        strategy = TableStrategy(table)
+        strategy = TableStrategy(table, self.world, self.spec.automaton)
         evaluation = evaluate(self.arena, self.best, strategy.choose)
         seconds = time.perf_counter() - start + self.build_seconds
-        return Solution(self.world.name, method, self.name, True, evaluation, strategy,
-                        claimed, None, seconds, stats)
+        return Solution(world=self.world.name, method=method, engine=self.name, winnable=True,
+                        evaluation=evaluation, strategy=strategy, claimed_regret=claimed,
+                        seconds=seconds, stats=stats)
 
     def run(self, strategy, actual: tuple[int, ...], name: str = "") -> Run:
         return simulate(self.arena, strategy.choose, actual, name)

@@ -38,12 +38,12 @@ def optimistic(arena: Arena) -> Table:
         if arena.accepting(v):
             continue
         if k not in plans:
-            plans[k] = _optimistic_plan(world, dfa, k)
+            plans[k] = optimistic_plan(world, dfa, k)
         table[v] = plans[k].get((x, q))
     return table
 
 
-def _optimistic_plan(world, dfa, k: Knowledge) -> dict:
+def optimistic_plan(world, dfa, k: Knowledge) -> dict:
     """The canonical shortest-path strategy over product states (x, q) in T_opt(k)."""
     def moves(s):
         x, q = s

@@ -7,6 +7,7 @@ import time
 from itertools import islice
 from typing import Optional
 
+from ..engine import Method, check_method, relation_by_play
 from ..model import CLOSED
 from ..parser import Spec
 from ..play import play
@@ -22,16 +23,22 @@ from .paper import algorithm1
 
 
 class SymbolicStrategy:
-    """A positional strategy as a BDD S(x, q, K, x'); it stops at accepting vertices."""
+    """A positional strategy as a BDD S(x, q, K, x') (``moves``); it stops at accepting vertices."""
 
-    def __init__(self, enc: Encoding, relation):
-        self.enc, self.relation = enc, relation
+    def __init__(self, enc: Encoding, moves):
+        self.encoding, self.moves = enc, moves
 
     def choose(self, v) -> Optional[str]:
-        u = self.enc.bdd.let(self.enc.assignment(*v), self.relation)
-        if u == self.enc.bdd.false:
+        enc = self.encoding
+        u = enc.bdd.let(enc.assignment(*v), self.moves)
+        if u == enc.bdd.false:
             return None
-        return self.enc.decode_next_region(self.enc.bdd.pick(u, care_vars=list(self.enc.layout.xp)))
+        return enc.decode_next_region(enc.bdd.pick(u, care_vars=list(enc.layout.xp)))
+
+    def relation(self, enc: Encoding):
+        if enc is self.encoding:
+            return self.moves
+        return relation_by_play(self, enc.world, enc.automaton, enc)
 
 
 class SymbolicEngine:
@@ -48,9 +55,7 @@ class SymbolicEngine:
             self.arena = SymbolicArena(self.enc)
             world, enc = self.world, self.enc
             self.q0 = self.dfa.step(self.dfa.initial, world.labels(world.start))
-            self.initial = self.bdd.false
-            for k in world.reveal(world.no_knowledge, world.start):
-                self.initial |= enc.vertex(world.start, self.q0, k)
+            self.initial = enc.initial
             t1 = time.perf_counter()
             with progress.phase("winning region"):
                 self.winning = attractor(self.arena, enc.accepting)
@@ -75,16 +80,16 @@ class SymbolicEngine:
         return (lambda c: acc), [0]
 
     # ----- methods ---------------------------------------------------------------------------
-    def solve(self, method: str) -> Solution:
+    def solve(self, method: Method) -> Solution:
         with self.bdd.guard():
-            return self._solve(method)
+            return self._solve(check_method(method))
 
     def _solve(self, method: str) -> Solution:
         start = time.perf_counter()
         if not self.winnable:
-            return Solution(self.world.name, method, self.name, False, None, None,
-                            reason=self.unwinnable_reason(), seconds=sum(self.phases.values()),
-                            stats=self._stats({}))
+            return Solution(world=self.world.name, method=method, engine=self.name,
+                            winnable=False, reason=self.unwinnable_reason(),
+                            seconds=sum(self.phases.values()), stats=self._stats({}))
         with self.progress.phase(f"{method} strategy"):
             relation, claimed, extra = self._synthesize(method)
         t1 = time.perf_counter()
@@ -93,8 +98,9 @@ class SymbolicEngine:
             evaluation = self.evaluate(strategy)
         t2 = time.perf_counter()
         phases = dict(self.phases, synthesis=t1 - start, evaluation=t2 - t1)
-        return Solution(self.world.name, method, self.name, True, evaluation, strategy, claimed,
-                        None, sum(phases.values()), self._stats(dict(extra, phases=phases)))
+        return Solution(world=self.world.name, method=method, engine=self.name, winnable=True,
+                        evaluation=evaluation, strategy=strategy, claimed_regret=claimed,
+                        seconds=sum(phases.values()), stats=self._stats(dict(extra, phases=phases)))
 
     def _synthesize(self, method: str) -> tuple:
         """(strategy relation, the paper's claimed regret or None, statistics)."""
@@ -117,7 +123,7 @@ class SymbolicEngine:
             return result.relation, result.claimed_regret, {
                 "iterations": result.iterations, "converged": result.converged,
                 "layers": result.layers}
-        raise ValueError(f"unknown method {method!r}")
+        raise AssertionError(method)  # checked by solve
 
     def _stats(self, extra: dict) -> dict:
         stats = {"b_method": self.best.method if self.best else None,

@@ -73,6 +73,10 @@ class Backend:
     def let(self, mapping: dict, u):
         return self.manager.let(mapping, u) if mapping else u
 
+    def cube(self, assignment: dict[str, bool]):
+        """The conjunction of literals ``assignment`` (variable -> value), in one call."""
+        return self.manager.cube(assignment)
+
     def ite(self, g, u, v):
         return self.manager.ite(g, u, v)
 

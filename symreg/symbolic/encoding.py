@@ -53,6 +53,10 @@ class Layout:
             values |= _bit_values(self.value[f], v or 0)
         return values
 
+    def move(self, region: int, stage: int, knowledge: Knowledge, target: int) -> dict[str, bool]:
+        """A vertex and the next region, as values of the current and primed region bits."""
+        return self.assignment(region, stage, knowledge) | _bit_values(self.xp, target)
+
     def decode_next(self, assignment: dict) -> int:
         """The next-region code in an assignment of the primed region bits."""
         return sum(1 << i for i, b in enumerate(self.xp) if assignment.get(b, False))
@@ -142,6 +146,16 @@ class Encoding:
         L = self.layout
         return (self.below(L.x, len(self.world.regions))
                 & self.below(L.q, self.automaton.num_states) & self.invariant_knowledge)
+
+    @cached_property
+    def initial(self):
+        """The start's vertices, after what standing at the start reveals."""
+        world, dfa = self.world, self.automaton
+        q0 = dfa.step(dfa.initial, world.labels(world.start))
+        u = self.bdd.false
+        for k in world.reveal(world.no_knowledge, world.start):
+            u |= self.vertex(world.start, q0, k)
+        return u
 
     @cached_property
     def accepting(self):

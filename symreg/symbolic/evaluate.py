@@ -15,8 +15,8 @@ from .layers import Layers, value_layers
 
 def evaluate(engine, strategy) -> Evaluation:
     arena, enc, initial = engine.arena, engine.enc, engine.initial
-    visited = arena.reachable(initial, strategy.relation)
-    moves = {w: m & strategy.relation & visited for w, m in arena.moves.items()}
+    visited = arena.reachable(initial, strategy.moves)
+    moves = {w: m & strategy.moves & visited for w, m in arena.moves.items()}
     terminal, values = engine.regret_terminal()
     regret = value_layers(arena, lambda c: terminal(c) & visited, values, moves=moves,
                           stop=initial)

@@ -1,0 +1,91 @@
+"""What every engine and every strategy offers: the one interface the rest of symreg uses.
+
+Engines: ``explicit`` (the reference, plain dicts over the reachable arena), ``symbolic``
+(value layers on BDDs) and ``search`` (a bounded AND-OR search over knowledge states); ``auto``
+picks one of the last two per world (``solve.make_engine``). A strategy is positional: it maps an
+agent vertex (x, q, K) -- region name, task stage, knowledge tuple -- to the next region, or to
+None (stop). Every strategy can be written as a BDD relation S(x, q, K, x') over an
+``Encoding``, which is what strategy files, exports and controllers need.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Literal, Optional, Protocol, runtime_checkable
+
+if TYPE_CHECKING:
+    from .model import Knowledge
+    from .result import Run, Solution
+    from .symbolic.encoding import Encoding
+
+Method = Literal["exact", "paper", "worst-case", "optimistic"]
+METHODS: tuple[Method, ...] = ("exact", "paper", "worst-case", "optimistic")
+Vertex = tuple  # (region name, task stage, Knowledge)
+
+
+@runtime_checkable
+class Strategy(Protocol):
+    """Implemented by ``explicit.TableStrategy``, ``symbolic.SymbolicStrategy`` and
+    ``search.SearchStrategy``."""
+
+    def choose(self, v: Vertex) -> Optional[str]:
+        """The next region at agent vertex ``v``, or None to stop."""
+
+    def relation(self, enc: "Encoding"):
+        """The strategy as a BDD S(x, q, K, x') in ``enc``'s manager, on the vertices it visits
+        from the start at least."""
+
+
+@runtime_checkable
+class Engine(Protocol):
+    """Implemented by ``explicit.ExplicitEngine``, ``symbolic.SymbolicEngine`` and
+    ``search.SearchEngine``."""
+
+    name: str
+
+    @property
+    def winnable(self) -> bool:
+        """Whether some strategy guarantees the task in every world."""
+
+    def solve(self, method: Method) -> "Solution":
+        """A strategy of ``method`` and its exact evaluation (no strategy when not winnable)."""
+
+    def run(self, strategy: Strategy, actual: tuple[int, ...], name: str = "") -> "Run":
+        """``strategy`` played in the world whose fact values are ``actual``."""
+
+    def best_response_cost(self, actual: tuple[int, ...]) -> Optional[int]:
+        """B of complete knowledge: the best winning strategy's cost in this very world."""
+
+    def unwinnable_reason(self) -> str:
+        """Why no strategy guarantees the task (only asked when not ``winnable``)."""
+
+
+def check_method(method: str) -> Method:
+    from .errors import SymregError
+    if method not in METHODS:
+        raise SymregError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    return method  # type: ignore[return-value]
+
+
+def relation_by_play(strategy: Strategy, world, dfa, enc: "Encoding"):
+    """S(x, q, K, x') on exactly the vertices ``strategy`` visits from the start in some world,
+    found by following it through every reveal (for strategies that are tables, not BDDs)."""
+    bdd, L = enc.bdd, enc.layout
+    q0 = dfa.step(dfa.initial, world.labels(world.start))
+    todo = [(world.start, q0, k) for k in world.reveal(world.no_knowledge, world.start)]
+    seen, s = set(todo), bdd.false
+    while todo:
+        v = todo.pop()
+        if v[1] in dfa.accepting:
+            continue
+        target = strategy.choose(v)
+        if target is None or not any(e.target == target and world.exists(e, v[2])
+                                     for e in world.out_edges[v[0]]):
+            continue
+        s |= bdd.cube(L.move(world.region_index[v[0]], v[1], v[2], world.region_index[target]))
+        q2 = dfa.step(v[1], world.labels(target))
+        for k in world.reveal(v[2], target):
+            u = (target, q2, k)
+            if u not in seen:
+                seen.add(u)
+                todo.append(u)
+    return s

@@ -1,0 +1,186 @@
+"""The search engine: exact minimum regret by a bounded AND-OR search over knowledge states.
+
+For worlds whose hidden facts are all doors, where winning is monotone and B(K) is a
+single-world distance (Fact 3). Its work follows the strategy it proves, not the number of
+knowledge sets: per knowledge, fixed-world Dijkstras give a lower and an upper bound on the
+regret-to-go (``bounds.py``), and null-window tests with memoised bounds close the gap
+(``game.py``). Methods ``exact`` and ``worst-case`` are solved so; ``optimistic`` is the
+free-space planner's plan per knowledge; ``paper`` (Algorithm 1 needs every value layer), and
+worlds with successor patterns, go to the symbolic engine, and the solution says so
+(``fallback``).
+"""
+
+from __future__ import annotations
+
+import resource
+import sys
+import time
+from functools import lru_cache
+from typing import Optional
+
+from ..engine import Method, check_method, relation_by_play
+from ..errors import ResourceLimit
+from ..explicit.methods import optimistic_plan
+from ..model import CLOSED, World
+from ..parser import Spec
+from ..play import play
+from ..progress import SILENT, Progress
+from ..result import Run, Solution
+from .bounds import INF, Distances
+from .evaluate import evaluate, key_of, knowledge
+from .game import Game, Key
+
+
+def supports(world: World) -> bool:
+    """Whether the search engine solves this world itself (every hidden fact a door)."""
+    return all(f.kind == "door" for f in world.facts)
+
+
+class SearchStrategy:
+    """A positional strategy given by a function on search keys (remembered moves, plans)."""
+
+    encoding = None  # not a BDD: ``relation`` encodes the vertices it visits
+
+    def __init__(self, dist: Distances, choose_key):
+        self.dist, self.choose_key = dist, choose_key
+
+    def choose(self, v) -> Optional[str]:
+        t = self.choose_key(key_of(self.dist, v))
+        return None if t < 0 else self.dist.world.region_names[t]
+
+    def relation(self, enc):
+        return relation_by_play(self, self.dist.world, self.dist.dfa, enc)
+
+
+class SearchEngine:
+    name = "search"
+
+    def __init__(self, spec: Spec, backend: str = "cudd", progress: Progress = SILENT,
+                 max_memory: Optional[int] = None):
+        t0 = time.perf_counter()
+        self.spec, self.world, self.dfa = spec, spec.world, spec.automaton
+        self.backend, self.progress, self.max_memory = backend, progress, max_memory
+        self._fallback = None
+        if not supports(self.world):
+            self.fallback_reason = "successor patterns (the search handles door worlds)"
+            self.dist = None
+            self.phases = {}
+            return
+        self.fallback_reason = None
+        with progress.phase("bounds"):
+            self.dist = Distances(self.world, self.dfa)
+            game = Game(self.dist, "cost", self._check_memory)
+            self.roots = game.initial()
+            self._winnable = all(game.bounds(v)[1] < INF for v in self.roots)
+        self.phases = {"bounds": time.perf_counter() - t0}
+
+    def _symbolic(self):
+        if self._fallback is None:
+            from ..symbolic import SymbolicEngine
+            self._fallback = SymbolicEngine(self.spec, backend=self.backend,
+                                            progress=self.progress, max_memory=self.max_memory)
+        return self._fallback
+
+    def _check_memory(self) -> None:
+        """--max-memory for pure Python: the peak resident size, read every few thousand tests."""
+        if self.max_memory is None:
+            return
+        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+        if peak > self.max_memory:
+            raise ResourceLimit(f"the search reached the memory limit of "
+                                f"{self.max_memory // 2**20} MiB; raise --max-memory or try a "
+                                "smaller world")
+
+    @property
+    def winnable(self) -> bool:
+        return self._symbolic().winnable if self.dist is None else self._winnable
+
+    # ----- methods ---------------------------------------------------------------------------
+    def solve(self, method: Method) -> Solution:
+        check_method(method)
+        if self.dist is None or method == "paper":
+            reason = self.fallback_reason or "Algorithm 1 iterates over every value layer"
+            solution = self._symbolic().solve(method)
+            solution.stats["fallback"] = f"symbolic engine: {reason}"
+            return solution
+        start = time.perf_counter()
+        if not self._winnable:
+            return Solution(world=self.world.name, method=method, engine=self.name,
+                            winnable=False, reason=self.unwinnable_reason(),
+                            seconds=sum(self.phases.values()), stats=self._stats({}))
+        stats = {}
+        limit = sys.getrecursionlimit()
+        sys.setrecursionlimit(max(limit, 200_000))
+        try:
+            with self.progress.phase(f"{method} strategy (thresholds)"):
+                choose = self._synthesize(method, stats)
+        finally:
+            sys.setrecursionlimit(limit)
+        t1 = time.perf_counter()
+        with self.progress.phase("exact evaluation"):
+            evaluation = evaluate(self.dist, choose, self.roots)
+        t2 = time.perf_counter()
+        if method == "exact" and evaluation.regret != stats["value"]:
+            raise AssertionError(f"search value {stats['value']} but strategy regret "
+                                 f"{evaluation.regret}")
+        phases = dict(self.phases, synthesis=t1 - start, evaluation=t2 - t1)
+        return Solution(world=self.world.name, method=method, engine=self.name, winnable=True,
+                        evaluation=evaluation, strategy=SearchStrategy(self.dist, choose),
+                        seconds=sum(phases.values()), stats=self._stats(dict(stats, phases=phases)))
+
+    def _synthesize(self, method: Method, stats: dict):
+        """The strategy as a function on keys, and what the search did (into ``stats``)."""
+        if method == "optimistic":
+            world, dist = self.world, self.dist
+            plan = lru_cache(maxsize=None)(
+                lambda k: optimistic_plan(world, self.dfa, k))
+
+            def choose(key: Key) -> int:
+                s = key[0]
+                x, q = divmod(s, dist.nq)
+                if q in dist.accepting:
+                    return -1
+                target = plan(knowledge(key, len(world.facts))).get((world.region_names[x], q))
+                return -1 if target is None else world.region_index[target]
+            return choose
+        game = Game(self.dist, "regret" if method == "exact" else "cost", self._check_memory)
+        thresholds = []
+        stats["value"] = game.value(self.roots, progress=lambda b: (
+            thresholds.append(b), self.progress.layer(b)))
+        stats.update(tests=game.tests, thresholds=len(thresholds) + 1, vertices=len(game.lo))
+        return game.choose
+
+    def _stats(self, extra: dict) -> dict:
+        stats = {"b_method": None if self.dist is None else
+                 ("winning-paths" if self.dist.binding else "fact3"),
+                 "bdd_nodes": None, "backend": None}
+        if self.dist is not None:
+            extra["dijkstras"] = self.dist.dijkstras
+        stats.update(extra)
+        stats.pop("value", None)
+        if "phases" in stats:
+            stats["phases"] = {k: round(v, 4) for k, v in stats["phases"].items()}
+        return stats
+
+    # ----- execution in one world ---------------------------------------------------------
+    def run(self, strategy, actual: tuple[int, ...], name: str = "") -> Run:
+        path, reached, cost = play(self.world, self.dfa, strategy.choose, actual)
+        return Run(name, path, reached, cost, self.best_response_cost(actual))
+
+    def best_response_cost(self, actual: tuple[int, ...]) -> Optional[int]:
+        if self.dist is None:
+            return self._symbolic().best_response_cost(actual)
+        if not self._winnable:
+            return None
+        closed = sum(1 << f for f, v in enumerate(actual) if v == CLOSED)
+        return int(self.dist.best(closed))
+
+    def unwinnable_reason(self) -> str:
+        """Door worlds: the start loses exactly when the world with every door closed has no
+        way to do the task (monotone winning)."""
+        if self.dist is None:
+            return self._symbolic().unwinnable_reason()
+        closed = tuple(CLOSED for _ in self.world.facts)
+        where = ", ".join(f"{a} {b}" for a, b in self.world.describe(closed).items())
+        return ("the task cannot be done at all in the environment where "
+                f"{where or 'nothing is hidden'}")

@@ -1,0 +1,96 @@
+"""Exact evaluation of a positional strategy over the vertices it visits (Fact 1).
+
+One pass over the strategy's own reachable vertices, each once (not once per play): regret
+R(v) = w + max R(outcomes), terminal -B(K); worst and best cost likewise with max and min. The
+witness follows, from the start, an outcome that keeps R, and completes the knowledge it ends
+with to T_opt (every door it did not see open: Fact 3 keeps B there).
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+from ..model import OPEN, CLOSED
+from ..result import Evaluation, Witness
+from .bounds import Distances
+from .game import Key, outcomes
+
+
+def evaluate(dist: Distances, choose: Callable[[Key], int], roots: list[Key]) -> Evaluation:
+    world, nq = dist.world, dist.nq
+    value: dict[Key, tuple] = {}      # key -> (regret, worst, best, next key or None, cost)
+    children: dict[Key, tuple] = {}   # expanded, not yet valued: (cost, outcomes)
+    for root in roots:
+        stack = [root]
+        while stack:
+            v = stack[-1]
+            if v in value:
+                stack.pop()
+                continue
+            s, known, opened = v
+            x, q = divmod(s, nq)
+            if v not in children:
+                if q in dist.accepting:
+                    value[v] = (-dist.best(known & ~opened), 0, 0, None, 0)
+                    stack.pop()
+                    continue
+                t = choose(v)
+                edge = next(((w, door) for u, w, door in dist.out[x] if u == t
+                             and (door < 0 or (opened >> door) & 1)), None)
+                if edge is None:
+                    reason = ("stops" if t < 0 else
+                              f"moves to {world.region_names[t]}, which is not passable,")
+                    return _failure(f"the strategy {reason} in {world.region_names[x]} "
+                                    f"before the task is done", dist, v)
+                outs = outcomes(dist.seen[t] & ~known, known, opened, t * nq + dist.step[q][t])
+                for u in outs:
+                    if u in children:
+                        return _failure(f"the strategy loops back to {world.region_names[x]}",
+                                        dist, u)
+                children[v] = (edge[0], outs)
+                stack.extend(u for u in outs if u not in value)
+                continue
+            w, outs = children.pop(v)
+            top = max(outs, key=lambda u: value[u][0])     # the first that attains the max
+            value[v] = (w + value[top][0], w + max(value[u][1] for u in outs),
+                        w + min(value[u][2] for u in outs), top, w)
+            stack.pop()
+    start = max(roots, key=lambda u: value[u][0])
+    return Evaluation(True, value[start][0], max(value[u][1] for u in roots),
+                      min(value[u][2] for u in roots), _witness(dist, value, start))
+
+
+def _witness(dist: Distances, value: dict, v: Key) -> Witness:
+    world = dist.world
+    path, cost = [world.region_names[v[0] // dist.nq]], 0
+    while value[v][3] is not None:
+        cost += value[v][4]
+        v = value[v][3]
+        path.append(world.region_names[v[0] // dist.nq])
+    _, known, opened = v
+    env = tuple(OPEN if (opened >> f) & 1 or not (known >> f) & 1 else CLOSED
+                for f in range(len(world.facts)))
+    return Witness(world.describe(env), tuple(path), cost,
+                   int(dist.best(known & ~opened)))
+
+
+def _failure(text: str, dist: Distances, v: Key) -> Evaluation:
+    world = dist.world
+    facts = ", ".join(f"{a} {b}" for a, b in world.describe(knowledge(v, len(world.facts))).items())
+    where = f"when {facts}" if facts else "with nothing revealed"
+    return Evaluation(False, None, None, None, None, f"{text} ({where})")
+
+
+def knowledge(v: Key, facts: int) -> tuple:
+    """The ``Knowledge`` tuple of a key."""
+    _, known, opened = v
+    return tuple(None if not (known >> f) & 1 else OPEN if (opened >> f) & 1 else CLOSED
+                 for f in range(facts))
+
+
+def key_of(dist: Distances, v) -> Key:
+    """The key of a vertex (region name, stage, Knowledge)."""
+    x, q, k = v
+    known = sum(1 << f for f, val in enumerate(k) if val is not None)
+    opened = sum(1 << f for f, val in enumerate(k) if val == OPEN)
+    return dist.world.region_index[x] * dist.nq + q, known, opened

@@ -1,0 +1,160 @@
+"""The regret game on knowledge vertices, solved by null-window tests with memoised bounds.
+
+A vertex is ``(s, known, opened)`` (``bounds.py``). Its value V is the min-max cost-to-go with a
+terminal payoff: -B(K) for the regret game, 0 for the cost game of the worst-case planner. Each
+vertex keeps a proven interval lo <= V <= hi, first [d_opt - B, d_pess - B]. ``test(v, b)``
+decides V(v) <= b and is fail-soft: a result r <= b proves V(v) <= r (the move that proves it
+is remembered), r > b proves V(v) >= r. The root's threshold walks up from its lower bound
+until a test succeeds (MTD(f), from below); the first success is the value.
+
+Cycles. With positive costs a revisit has a smaller threshold, so the recursion ends. A
+zero-cost cycle is cut: the revisited vertex fails. Such a failure depends on the path, so it
+is returned but never memoised; it is still sound at the root, because an optimal positional
+strategy exists whose plays never repeat a vertex (along its plays the value, then the rank in
+its layer's zero-cost attractor, strictly decreases), and the search over repetition-free
+strategy trees finds it. Proven upper bounds never depend on the path.
+"""
+
+from __future__ import annotations
+
+from typing import Callable, Literal
+
+from .bounds import INF, Distances
+
+Key = tuple[int, int, int]
+Payoff = Literal["regret", "cost"]
+CHECK_EVERY = 1 << 14
+
+
+class Game:
+    def __init__(self, dist: Distances, payoff: Payoff, checkpoint: Callable[[], None]):
+        self.dist = dist
+        self.payoff = dist.best if payoff == "regret" else (lambda closed: 0)
+        self.lo: dict[Key, float] = {}
+        self.hi: dict[Key, float] = {}
+        self.move: dict[Key, int] = {}     # the move proving ``hi``, where it beats the plan
+        self.path: dict[Key, float] = {}   # the vertices being tested, with their thresholds
+        self.checkpoint = checkpoint
+        self.tests = 0
+
+    # ----- the arena ---------------------------------------------------------------------
+    def initial(self) -> list[Key]:
+        d = self.dist
+        return outcomes(d.seen[d.x0], 0, 0, d.start)
+
+    def moves(self, key: Key):
+        """(cost, target region, outcomes) for each passage that exists under K."""
+        d = self.dist
+        s, known, opened = key
+        x, q = divmod(s, d.nq)
+        for t, w, door in d.out[x]:
+            if door < 0 or (opened >> door) & 1:
+                yield w, t, outcomes(d.seen[t] & ~known, known, opened,
+                                     t * d.nq + d.step[q][t])
+
+    def bounds(self, key: Key) -> tuple[float, float]:
+        lo = self.lo.get(key)
+        if lo is None:
+            s, known, opened = key
+            sure = self.dist.pessimistic(opened)[0][s]
+            if sure == INF:             # outside the winning region
+                lo = hi = INF
+            else:
+                b = self.payoff(known & ~opened)
+                lo, hi = self.dist.optimistic(known & ~opened)[0][s] - b, sure - b
+            self.lo[key], self.hi[key] = lo, hi
+            return lo, hi
+        return lo, self.hi[key]
+
+    # ----- the search --------------------------------------------------------------------
+    def value(self, roots: list[Key], progress=None) -> float:
+        """max over ``roots`` of V, with every root's proving moves remembered."""
+        b = max(self.bounds(v)[0] for v in roots)
+        while b < INF:
+            for v in sorted(roots, key=lambda u: -self.bounds(u)[0]):
+                r, _ = self.test(v, b)
+                if r > b:
+                    b = r
+                    if progress:
+                        progress(b)
+                    break
+            else:
+                return b
+        return INF
+
+    def test(self, key: Key, b: float) -> tuple[float, bool]:
+        """(r, clean): fail-soft answer to V(key) <= b; ``clean`` when no cycle cut decided it."""
+        lo, hi = self.bounds(key)
+        if hi <= b:
+            return hi, True
+        if lo > b:
+            return lo, True
+        outer = self.path.get(key)
+        if outer is not None and outer <= b:    # back on a zero-cost cycle
+            return b + 1, False
+        self.tests += 1
+        if self.tests % CHECK_EVERY == 0:
+            self.checkpoint()
+        self.path[key] = b
+        try:
+            return self._expand(key, b, hi)
+        finally:
+            if outer is None:
+                del self.path[key]
+            else:
+                self.path[key] = outer
+
+    def _expand(self, key: Key, b: float, hi: float) -> tuple[float, bool]:
+        ordered = []
+        for w, t, outs in self.moves(key):
+            lows = [self.bounds(u)[0] for u in outs]
+            ordered.append((w + max(lows), t, w, sorted(zip(lows, outs), reverse=True)))
+        ordered.sort(key=lambda m: (m[0], m[1]))
+        failed, clean = INF, True
+        for static, t, w, outs in ordered:
+            if static > b:
+                failed = min(failed, static)
+                continue
+            worst, refuted = -INF, None
+            for _, u in outs:
+                r, c = self.test(u, b - w)
+                if r > b - w:
+                    refuted = (w + r, c)
+                    break
+                worst = max(worst, r)
+            if refuted is None:
+                val = w + worst
+                if val < hi:
+                    self.hi[key], self.move[key] = val, t
+                return val, True
+            failed = min(failed, refuted[0])
+            clean = clean and refuted[1]
+        if clean and failed > self.lo[key]:
+            self.lo[key] = failed
+        return failed, clean
+
+    # ----- the strategy ------------------------------------------------------------------
+    def choose(self, key: Key) -> int:
+        """The remembered move, else the first step of the sure-edge plan (-1: stop)."""
+        t = self.move.get(key)
+        if t is not None:
+            return t
+        s, _, opened = key
+        if s % self.dist.nq in self.dist.accepting:
+            return -1
+        return self.dist.pessimistic(opened)[1][s]
+
+
+def outcomes(new: int, known: int, opened: int, s: int) -> list[Key]:
+    """Every way of revealing the doors ``new``, in ``World.reveal``'s order (the lowest door
+    varies slowest, closed before open)."""
+    doors = [f for f in range(new.bit_length()) if (new >> f) & 1]
+    known |= new
+    result = []
+    for n in range(1 << len(doors)):
+        sub = 0
+        for j, f in enumerate(doors):
+            if (n >> (len(doors) - 1 - j)) & 1:
+                sub |= 1 << f
+        result.append((s, known, opened | sub))
+    return result

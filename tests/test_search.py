@@ -1,0 +1,127 @@
+"""The search engine against the explicit reference engine (itself checked against the brute
+force of eq. (6)) and the symbolic engine, on random door worlds: dense doors, metric costs,
+zero-cost edges (cycles), binding winning-move restrictions, unwinnable worlds.
+
+Strategies of the same value may differ between engines (ties), so the search strategy is
+evaluated again by the explicit engine: its regret must be the optimum and its reported worst
+and best case must be its own.
+"""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from symreg.engine import Engine, Strategy
+from symreg.explicit import ExplicitEngine
+from symreg.explicit.evaluate import evaluate
+from symreg.parser import parse
+from symreg.printer import to_srg
+from symreg.search import SearchEngine
+from symreg.solve import make_engine
+from test_engines import BINDING
+from worlds import shortcut_world, worlds
+
+SETTINGS = dict(deadline=None, suppress_health_check=list(HealthCheck), database=None)
+
+
+def values(ev) -> tuple:
+    return (ev.winning, ev.regret, ev.worst_case_cost, ev.best_case_cost)
+
+
+def check_against_explicit(world) -> None:
+    spec = parse(to_srg(world), "<random>")
+    explicit, search = ExplicitEngine(spec), SearchEngine(spec)
+    assert search.winnable == explicit.winnable, to_srg(world)
+    for method in ("exact", "worst-case", "optimistic"):
+        ref, got = explicit.solve(method), search.solve(method)
+        if ref.evaluation is None:
+            assert got.evaluation is None and got.reason == ref.reason
+            continue
+        again = evaluate(explicit.arena, explicit.best, got.strategy.choose)
+        assert values(again) == values(got.evaluation), (method, to_srg(world))
+        if method == "exact":
+            assert got.evaluation.regret == ref.evaluation.regret, to_srg(world)
+        elif method == "worst-case":
+            assert got.evaluation.worst_case_cost == ref.evaluation.worst_case_cost
+        else:   # the same canonical free-space plan
+            assert values(got.evaluation) == values(ref.evaluation), to_srg(world)
+        if got.evaluation.winning:
+            check_witness(search, got)
+    for actual in list(world.all_environments())[:16]:
+        assert search.best_response_cost(actual) == explicit.best_response_cost(actual)
+
+
+def check_witness(engine, solution) -> None:
+    """The witness is a play of the strategy, in a world where it attains the regret."""
+    w, world = solution.evaluation.witness, engine.world
+    actual = tuple(f.domain.index(w.environment[f.name]) for f in world.facts)
+    run = engine.run(solution.strategy, actual)
+    assert (run.path, run.cost, run.best_response_cost) == (w.path, w.cost, w.best_response_cost)
+    assert w.cost - w.best_response_cost == solution.evaluation.regret
+
+
+@settings(max_examples=150, **SETTINGS)
+@given(worlds(max_regions=6, max_doors=4, patterns=False, max_cost=5))
+def test_small_costs_and_zero_cost_cycles(world):
+    check_against_explicit(world)
+
+
+@settings(max_examples=100, **SETTINGS)
+@given(worlds(max_regions=6, max_doors=5, patterns=False, max_cost=60, chain=True))
+def test_metric_costs_dense_doors(world):
+    check_against_explicit(world)
+
+
+@pytest.mark.parametrize("seed", range(100))
+def test_shortcut_worlds(seed):
+    check_against_explicit(shortcut_world(random.Random(seed), max_regions=6, max_doors=4))
+
+
+@pytest.mark.parametrize("name", sorted(BINDING))
+def test_binding_worlds(name):
+    """One-way doors into rooms that may trap the robot: B needs the winning-move restriction."""
+    spec = parse(BINDING[name], name)
+    got = SearchEngine(spec).solve("exact")
+    assert got.stats["b_method"] == "winning-paths"
+    assert got.evaluation.regret == ExplicitEngine(spec).solve("exact").evaluation.regret
+
+
+@settings(max_examples=3000, **SETTINGS)
+@given(worlds(max_regions=7, max_doors=5, patterns=False, max_cost=30))
+@pytest.mark.slow
+def test_many_random_worlds(world):
+    check_against_explicit(world)
+
+
+def test_patterns_and_paper_fall_back_to_symbolic():
+    pattern = parse('region s\nregion a : goal\nregion b\nstart s\nedge s -> a cost 1\n'
+                    'edge s -> b cost 1\nedge b -> a cost 1\nsuccessors s : {a} | {b}\n'
+                    'task "F goal"\n', "p")
+    engine = SearchEngine(pattern)
+    got = engine.solve("exact")
+    assert got.engine == "symbolic" and "patterns" in got.stats["fallback"]
+    assert got.evaluation.regret == ExplicitEngine(pattern).solve("exact").evaluation.regret
+    door = parse(BINDING["two_rooms"], "two_rooms")
+    paper = SearchEngine(door).solve("paper")
+    assert "Algorithm 1" in paper.stats["fallback"]
+    assert paper.claimed_regret == ExplicitEngine(door).solve("paper").claimed_regret
+
+
+def test_auto_picks_search_for_door_worlds_and_symbolic_for_patterns():
+    door = parse(BINDING["trap"], "trap")
+    pattern = parse('region s\nregion a : goal\nstart s\nedge s -> a cost 1\n'
+                    'successors s : {a}\ntask "F goal"\n', "p")
+    assert make_engine(door).name == "search"
+    assert make_engine(pattern).name == "symbolic"
+
+
+@pytest.mark.parametrize("engine", ["explicit", "symbolic", "search"])
+def test_engines_and_strategies_implement_the_protocols(engine):
+    spec = parse(BINDING["two_rooms"], "two_rooms")
+    e = make_engine(spec, engine)
+    assert isinstance(e, Engine)
+    assert isinstance(e.solve("exact").strategy, Strategy)
