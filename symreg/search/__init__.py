@@ -155,7 +155,7 @@ class SearchEngine:
                  ("winning-paths" if self.dist.binding else "fact3"),
                  "bdd_nodes": None, "backend": None}
         if self.dist is not None:
-            extra["dijkstras"] = self.dist.dijkstras
+            extra["path_searches"] = self.dist.searches
         stats.update(extra)
         stats.pop("value", None)
         if "phases" in stats:

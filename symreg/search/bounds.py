@@ -20,10 +20,15 @@ from __future__ import annotations
 import heapq
 from functools import lru_cache
 
+
 from ..automaton import TaskAutomaton
 from ..model import World
 
 INF = float("inf")
+WHOLE_GRAPH = 1024
+"""Product graphs up to this many states get one Dijkstra per knowledge over all of them;
+larger ones an A* per queried state (measured: a 6x6 city 1.7 s vs 2.8 s, a 32x32 city the
+other way round by 20x)."""
 
 
 class Distances:
@@ -53,35 +58,132 @@ class Distances:
                     continue
                 for t, w, d in edges:
                     self.back[t * nq + self.step[q][t]].append((x * nq + q, w, d))
-        self.dijkstras = 0
-        self.optimistic = lru_cache(maxsize=None)(self._optimistic)
-        self.pessimistic = lru_cache(maxsize=None)(self._pessimistic)
+        self.searches = 0
         self.best = lru_cache(maxsize=None)(self._best)
-        plain = self.pessimistic(0)[0]
-        self.binding = any(d < INF and plain[s] == INF
-                           for s, d in enumerate(self.optimistic(0)[0]))
+        self.all_doors = (1 << len(world.facts)) - 1
+        self.targets = [s for s in range(len(self.back)) if s % nq in self.accepting]
+        self.door_back: list[list[tuple[int, int, int]]] = [[] for _ in world.facts]
+        for s, preds in enumerate(self.back):
+            for p, w, d in preds:
+                if d >= 0:
+                    self.door_back[d].append((s, p, w))
+        self._graphs: dict[int, object] = {}   # usable doors -> distances (lists, or A*'s memo)
+        everything, _ = self._backward(self.all_doors)    # A*'s heuristic
+        plain, _ = self._backward(0)
+        self.heuristic = everything
+        self.binding = any(d < INF and plain[s] == INF for s, d in enumerate(everything))
 
     @property
     def start(self) -> int:
         return self.x0 * self.nq + self.q0
 
-    def _optimistic(self, closed: int):
-        return self._backward(lambda d: d < 0 or not (closed >> d) & 1)
+    def optimistic(self, closed: int, s: int) -> float:
+        """d_opt(K) at s, for the K whose doors known closed are ``closed``."""
+        return self._at(self.all_doors & ~closed, s)[0]
 
-    def _pessimistic(self, opened: int):
-        return self._backward(lambda d: d < 0 or (opened >> d) & 1)
+    def pessimistic(self, opened: int, s: int) -> float:
+        """d_pess(K) at s, for the K whose doors known open are ``opened``."""
+        return self._at(opened, s)[0]
 
-    def _backward(self, usable):
-        """(distance to acceptance, next region on a shortest path) per product state."""
-        self.dijkstras += 1
-        n = len(self.back)
+    def plan(self, opened: int, s: int) -> int:
+        """The next region of the sure-edge plan at s (-1: none)."""
+        return self._at(opened, s)[1]
+
+    def _at(self, usable: int, s: int) -> tuple[float, int]:
+        """(distance to acceptance, next region) at s over the plain edges and the doors in
+        ``usable``: small product graphs get every state at once, large ones an A* per state."""
+        entry = self._graphs.get(usable)
+        if len(self.back) <= WHOLE_GRAPH:
+            if entry is None:
+                entry = self._whole(usable)
+            return entry[0][s], entry[1][s]
+        if entry is None:
+            entry = self._graphs[usable] = {}
+        return self._astar(entry, s, usable)
+
+    def _whole(self, usable: int) -> tuple[list, list]:
+        """Every state's distance with the doors ``usable``: from the nearest mask already
+        known that has a subset of them (dropping lowest doors first), by inserting the missing
+        doors one at a time (distances only fall: a Dijkstra from the improved states)."""
+        chain = [usable]
+        while chain[-1] and chain[-1] not in self._graphs:
+            chain.append(chain[-1] & (chain[-1] - 1))
+        if chain[-1] not in self._graphs:
+            self._graphs[0] = self._backward(0)
+        dist, nxt = self._graphs[chain.pop()]
+        nq, back = self.nq, self.back
+        while chain:
+            mask = chain.pop()
+            door = (mask & -mask).bit_length() - 1
+            dist, nxt = list(dist), list(nxt)
+            heap = []
+            for s, p, w in self.door_back[door]:
+                if dist[s] + w < dist[p]:
+                    dist[p], nxt[p] = dist[s] + w, s // nq
+                    heap.append((dist[p], p))
+            heapq.heapify(heap)
+            while heap:
+                d, u = heapq.heappop(heap)
+                if d > dist[u]:
+                    continue
+                for p, w, gate in back[u]:
+                    if d + w < dist[p] and (gate < 0 or (mask >> gate) & 1):
+                        dist[p], nxt[p] = d + w, u // nq
+                        heapq.heappush(heap, (d + w, p))
+            self.searches += 1
+            self._graphs[mask] = (dist, nxt)
+        return dist, nxt
+
+    def _astar(self, memo: dict, s: int, usable: int) -> tuple[float, int]:
+        """A* from s to acceptance with the every-door-open distance as its (consistent)
+        heuristic; every state on the path found is memoised with its distance and next
+        region, and a state already memoised ends the search there."""
+        if s in memo:
+            return memo[s]
+        h, nq = self.heuristic, self.nq
+        if h[s] == INF:
+            memo[s] = (INF, -1)
+            return memo[s]
+        self.searches += 1
+        g, parent = {s: 0}, {}
+        heap = [(h[s], 0, s, False)]
+        while heap:
+            _, d, u, exact = heapq.heappop(heap)
+            if exact or u % nq in self.accepting:       # the first to pop is optimal
+                path = [u]
+                while path[-1] != s:
+                    path.append(parent[path[-1]])
+                total = d + (memo[u][0] if exact else 0)
+                if not exact:
+                    memo[u] = (0, -1)
+                for a, b in zip(path[1:], path):
+                    memo[a] = (total - g[a], b // nq)
+                return memo[s]
+            if d > g[u]:
+                continue
+            if u in memo:
+                if memo[u][0] < INF:
+                    heapq.heappush(heap, (d + memo[u][0], d, u, True))
+                continue
+            x, q = divmod(u, nq)
+            for t, w, door in self.out[x]:
+                if door >= 0 and not (usable >> door) & 1:
+                    continue
+                v, e = t * nq + self.step[q][t], d + w
+                if e < g.get(v, INF) and h[v] < INF:
+                    g[v], parent[v] = e, u
+                    heapq.heappush(heap, (e + h[v], e, v, False))
+        memo[s] = (INF, -1)
+        return memo[s]
+
+    def _backward(self, usable: int) -> tuple[list, list]:
+        """(distance to acceptance, next region on a shortest path) for every product state,
+        over the plain edges and the doors in ``usable``."""
+        n, nq = len(self.back), self.nq
         dist, nxt = [INF] * n, [-1] * n
-        heap = []
-        for s in range(n):
-            if s % self.nq in self.accepting:
-                dist[s] = 0
-                heap.append((0, s))
-        heapq.heapify(heap)
+        heap = [(0, s) for s in self.targets]
+        for s in self.targets:
+            dist[s] = 0
         done = [False] * n
         while heap:
             d, s = heapq.heappop(heap)
@@ -89,15 +191,15 @@ class Distances:
                 continue
             done[s] = True
             for p, w, door in self.back[s]:
-                if d + w < dist[p] and usable(door):
-                    dist[p], nxt[p] = d + w, s // self.nq
+                if d + w < dist[p] and (door < 0 or (usable >> door) & 1):
+                    dist[p], nxt[p] = d + w, s // nq
                     heapq.heappush(heap, (d + w, p))
         return dist, nxt
 
     def _best(self, closed: int) -> float:
         """B(K) for every K whose doors known closed are ``closed`` (Fact 3)."""
         if not self.binding:
-            return self.optimistic(closed)[0][self.start]
+            return self.optimistic(closed, self.start)
         return self._cooperative(closed)
 
     def _cooperative(self, closed: int) -> float:
@@ -106,7 +208,7 @@ class Distances:
         closed (the environment's worst answer)."""
         nq, seen = self.nq, self.seen
         known0 = seen[self.x0]
-        if self.pessimistic(known0 & ~closed)[0][self.start] == INF:
+        if self.pessimistic(known0 & ~closed, self.start) == INF:
             return INF
         heap = [(0, self.start, known0)]
         settled = set()
@@ -119,11 +221,10 @@ class Distances:
             if q in self.accepting:
                 return d
             opened = known & ~closed
-            sure = self.pessimistic(opened)[0]
             for t, w, door in self.out[x]:
                 if door >= 0 and not (opened >> door) & 1:
                     continue
                 u = t * nq + self.step[q][t]
-                if sure[u] < INF:
+                if self.pessimistic(opened, u) < INF:
                     heapq.heappush(heap, (d + w, u, known | seen[t]))
         return INF

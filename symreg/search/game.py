@@ -56,12 +56,12 @@ class Game:
         lo = self.lo.get(key)
         if lo is None:
             s, known, opened = key
-            sure = self.dist.pessimistic(opened)[0][s]
+            sure = self.dist.pessimistic(opened, s)
             if sure == INF:             # outside the winning region
                 lo = hi = INF
             else:
                 b = self.payoff(known & ~opened)
-                lo, hi = self.dist.optimistic(known & ~opened)[0][s] - b, sure - b
+                lo, hi = self.dist.optimistic(known & ~opened, s) - b, sure - b
             self.lo[key], self.hi[key] = lo, hi
             return lo, hi
         return lo, self.hi[key]
@@ -142,7 +142,7 @@ class Game:
         s, _, opened = key
         if s % self.dist.nq in self.dist.accepting:
             return -1
-        return self.dist.pessimistic(opened)[1][s]
+        return self.dist.plan(opened, s)
 
 
 def outcomes(new: int, known: int, opened: int, s: int) -> list[Key]:
