@@ -115,13 +115,15 @@ class Distances:
         while chain:
             mask = chain.pop()
             door = (mask & -mask).bit_length() - 1
-            dist, nxt = list(dist), list(nxt)
-            heap = []
-            for s, p, w in self.door_back[door]:
-                if dist[s] + w < dist[p]:
-                    dist[p], nxt[p] = dist[s] + w, s // nq
-                    heap.append((dist[p], p))
-            heapq.heapify(heap)
+            heap = [(dist[s] + w, p, s) for s, p, w in self.door_back[door]
+                    if dist[s] + w < dist[p]]
+            if heap:                        # else the door shortens nothing: share the lists
+                dist, nxt = list(dist), list(nxt)
+                for d, p, s in heap:
+                    if d < dist[p]:
+                        dist[p], nxt[p] = d, s // nq
+                heap = [(d, p) for d, p, _ in heap]
+                heapq.heapify(heap)
             while heap:
                 d, u = heapq.heappop(heap)
                 if d > dist[u]:

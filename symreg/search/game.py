@@ -97,14 +97,14 @@ class Game:
             self.checkpoint()
         self.path[key] = b
         try:
-            return self._expand(key, b, hi)
+            return self._expand(key, b)
         finally:
             if outer is None:
                 del self.path[key]
             else:
                 self.path[key] = outer
 
-    def _expand(self, key: Key, b: float, hi: float) -> tuple[float, bool]:
+    def _expand(self, key: Key, b: float) -> tuple[float, bool]:
         ordered = []
         for w, t, outs in self.moves(key):
             lows = [self.bounds(u)[0] for u in outs]
@@ -124,7 +124,7 @@ class Game:
                 worst = max(worst, r)
             if refuted is None:
                 val = w + worst
-                if val < hi:
+                if val < self.hi[key]:      # (a revisit on a cycle may have lowered it)
                     self.hi[key], self.move[key] = val, t
                 return val, True
             failed = min(failed, refuted[0])
