@@ -29,7 +29,8 @@ CHECK_EVERY = 1 << 14
 class Game:
     def __init__(self, dist: Distances, payoff: Payoff, checkpoint: Callable[[], None]):
         self.dist = dist
-        self.payoff = dist.best if payoff == "regret" else (lambda closed: 0)
+        self.cost_game = payoff == "cost"
+        self.payoff = dist.best
         self.lo: dict[Key, float] = {}
         self.hi: dict[Key, float] = {}
         self.move: dict[Key, int] = {}     # the move proving ``hi``, where it beats the plan
@@ -53,18 +54,28 @@ class Game:
                                      t * d.nq + d.step[q][t])
 
     def bounds(self, key: Key) -> tuple[float, float]:
+        """The proven interval, first [L, U]: U = d_pess - B(K) (the sure-edge plan, and B only
+        grows along a play); L = d_opt - B(K) (in T_opt(K) no play costs less than d_opt, and
+        it ends knowing less than T_opt(K), so with B(K_end) <= B(K)). Closing, in addition,
+        each unknown door of the optimistic path (other completions T, d_T - B(T)) tightens L
+        but costs more distances than it saves (8x8 city, 49 doors: 45 s vs 33 s). In the
+        cost game L = U: the world that closes every unknown door costs d_pess."""
         lo = self.lo.get(key)
-        if lo is None:
-            s, known, opened = key
-            sure = self.dist.pessimistic(opened, s)
-            if sure == INF:             # outside the winning region
-                lo = hi = INF
-            else:
-                b = self.payoff(known & ~opened)
-                lo, hi = self.dist.optimistic(known & ~opened, s) - b, sure - b
-            self.lo[key], self.hi[key] = lo, hi
-            return lo, hi
-        return lo, self.hi[key]
+        if lo is not None:
+            return lo, self.hi[key]
+        s, known, opened = key
+        d = self.dist
+        sure = d.pessimistic(opened, s)
+        if sure == INF:             # outside the winning region
+            lo = hi = INF
+        elif self.cost_game:
+            lo = hi = sure
+        else:
+            closed = known & ~opened
+            hi = sure - self.payoff(closed)
+            lo = d.optimistic(closed, s) - self.payoff(closed)
+        self.lo[key], self.hi[key] = lo, hi
+        return lo, hi
 
     # ----- the search --------------------------------------------------------------------
     def value(self, roots: list[Key], progress=None) -> float:
