@@ -125,3 +125,23 @@ def test_engines_and_strategies_implement_the_protocols(engine):
     e = make_engine(spec, engine)
     assert isinstance(e, Engine)
     assert isinstance(e.solve("exact").strategy, Strategy)
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_symbolic_evaluation_of_the_search_strategy(seed, monkeypatch):
+    """Past its vertex budget the strategy (proving moves, else the symbolic sure-edge plan)
+    is evaluated on BDDs: the same optimum, and values the explicit engine confirms."""
+    import symreg.search
+    monkeypatch.setattr(symreg.search, "EVALUATION_BUDGET", 0)
+    world = shortcut_world(random.Random(seed), max_regions=6, max_doors=4)
+    spec = parse(to_srg(world), "<random>")
+    explicit, search = ExplicitEngine(spec), SearchEngine(spec)
+    if not explicit.winnable or search.dist is None:
+        return
+    for method in ("exact", "worst-case"):
+        got, ref = search.solve(method), explicit.solve(method)
+        assert got.stats["evaluation"] == "symbolic"
+        again = evaluate(explicit.arena, explicit.best, got.strategy.choose)
+        assert values(again) == values(got.evaluation), (method, to_srg(world))
+        key = "regret" if method == "exact" else "worst_case_cost"
+        assert getattr(got.evaluation, key) == getattr(ref.evaluation, key)

@@ -26,9 +26,15 @@ from ..parser import Spec
 from ..play import play
 from ..progress import SILENT, Progress
 from ..result import Run, Solution
+from ..symbolic import SymbolicStrategy
+from ..symbolic.layers import extract, value_layers
 from .bounds import INF, Distances
 from .evaluate import evaluate, key_of, knowledge
 from .game import Game, Key
+
+
+EVALUATION_BUDGET = 300_000
+"""Vertices the one-by-one evaluation may visit before the symbolic one takes over."""
 
 
 def supports(world: World) -> bool:
@@ -99,56 +105,82 @@ class SearchEngine:
     def solve(self, method: Method) -> Solution:
         check_method(method)
         if self.dist is None or method == "paper":
-            reason = self.fallback_reason or "Algorithm 1 iterates over every value layer"
-            solution = self._symbolic().solve(method)
-            solution.stats["fallback"] = f"symbolic engine: {reason}"
-            return solution
+            return self._delegate(method, self.fallback_reason
+                                  or "Algorithm 1 iterates over every value layer")
         start = time.perf_counter()
         if not self._winnable:
             return Solution(world=self.world.name, method=method, engine=self.name,
                             winnable=False, reason=self.unwinnable_reason(),
                             seconds=sum(self.phases.values()), stats=self._stats({}))
-        stats = {}
+        stats: dict = {}
         limit = sys.getrecursionlimit()
         sys.setrecursionlimit(max(limit, 200_000))
         try:
             with self.progress.phase(f"{method} strategy (thresholds)"):
-                choose = self._synthesize(method, stats)
+                game = None if method == "optimistic" else self._search(method, stats)
         finally:
             sys.setrecursionlimit(limit)
+        choose = game.choose if game else self._free_space_plan()
         t1 = time.perf_counter()
         with self.progress.phase("exact evaluation"):
-            evaluation = evaluate(self.dist, choose, self.roots)
+            evaluation = evaluate(self.dist, choose, self.roots, EVALUATION_BUDGET)
+            if evaluation is not None:
+                strategy, stats["evaluation"] = SearchStrategy(self.dist, choose), "search"
+            elif game is None:
+                return self._delegate(method, "the free-space plan visits too many knowledge "
+                                      "states to evaluate them one by one")
+            else:
+                strategy, stats["evaluation"] = self._as_bdd(game), "symbolic"
+                evaluation = self._symbolic().evaluate(strategy)
         t2 = time.perf_counter()
         if method == "exact" and evaluation.regret != stats["value"]:
             raise AssertionError(f"search value {stats['value']} but strategy regret "
                                  f"{evaluation.regret}")
         phases = dict(self.phases, synthesis=t1 - start, evaluation=t2 - t1)
         return Solution(world=self.world.name, method=method, engine=self.name, winnable=True,
-                        evaluation=evaluation, strategy=SearchStrategy(self.dist, choose),
+                        evaluation=evaluation, strategy=strategy,
                         seconds=sum(phases.values()), stats=self._stats(dict(stats, phases=phases)))
 
-    def _synthesize(self, method: Method, stats: dict):
-        """The strategy as a function on keys, and what the search did (into ``stats``)."""
-        if method == "optimistic":
-            world, dist = self.world, self.dist
-            plan = lru_cache(maxsize=None)(
-                lambda k: optimistic_plan(world, self.dfa, k))
+    def _delegate(self, method: Method, reason: str) -> Solution:
+        solution = self._symbolic().solve(method)
+        solution.stats["fallback"] = f"symbolic engine: {reason}"
+        return solution
 
-            def choose(key: Key) -> int:
-                s = key[0]
-                x, q = divmod(s, dist.nq)
-                if q in dist.accepting:
-                    return -1
-                target = plan(knowledge(key, len(world.facts))).get((world.region_names[x], q))
-                return -1 if target is None else world.region_index[target]
-            return choose
+    def _search(self, method: Method, stats: dict) -> Game:
+        """The regret game (exact) or the cost game (worst-case) solved from the start."""
         game = Game(self.dist, "regret" if method == "exact" else "cost", self._check_memory)
         thresholds = []
         stats["value"] = game.value(self.roots, progress=lambda b: (
             thresholds.append(b), self.progress.layer(b)))
         stats.update(tests=game.tests, thresholds=len(thresholds) + 1, vertices=len(game.lo))
-        return game.choose
+        return game
+
+    def _free_space_plan(self):
+        """The optimistic method: the explicit engine's canonical plan in T_opt(K), per K."""
+        world, dist = self.world, self.dist
+        plan = lru_cache(maxsize=None)(lambda k: optimistic_plan(world, self.dfa, k))
+
+        def choose(key: Key) -> int:
+            x, q = divmod(key[0], dist.nq)
+            if q in dist.accepting:
+                return -1
+            target = plan(knowledge(key, len(world.facts))).get((world.region_names[x], q))
+            return -1 if target is None else world.region_index[target]
+        return choose
+
+    def _as_bdd(self, game: Game) -> SymbolicStrategy:
+        """The search's strategy over the symbolic encoding: its proving moves, and elsewhere
+        the canonical sure-edge plan (any shortest sure-edge plan keeps the bounds U)."""
+        sym = self._symbolic()
+        enc, bdd, n = sym.enc, sym.bdd, len(self.world.facts)
+        with bdd.guard():
+            table = bdd.false
+            for key, t in sorted(game.move.items()):
+                x, q = divmod(key[0], self.dist.nq)
+                table |= bdd.cube(enc.layout.move(x, q, knowledge(key, n), t))
+            sure = value_layers(sym.arena, lambda c: enc.accepting, [0], reveal="none")
+            plan = extract(sym.arena, sure, reveal="none")
+            return SymbolicStrategy(enc, table | (plan & ~bdd.exist(list(enc.layout.xp), table)))
 
     def _stats(self, extra: dict) -> dict:
         stats = {"b_method": None if self.dist is None else

@@ -1,6 +1,7 @@
 """Exact evaluation of a positional strategy over the vertices it visits (Fact 1).
 
-One pass over the strategy's own reachable vertices, each once (not once per play): regret
+One pass over the strategy's own reachable vertices, each once (not once per play), up to a
+budget: regret
 R(v) = w + max R(outcomes), terminal -B(K); worst and best cost likewise with max and min. The
 witness follows, from the start, an outcome that keeps R, and completes the knowledge it ends
 with to T_opt (every door it did not see open: Fact 3 keeps B there).
@@ -8,7 +9,7 @@ with to T_opt (every door it did not see open: Fact 3 keeps B there).
 
 from __future__ import annotations
 
-from typing import Callable
+from typing import Callable, Optional
 
 from ..model import OPEN, CLOSED
 from ..result import Evaluation, Witness
@@ -16,7 +17,10 @@ from .bounds import Distances
 from .game import Key, outcomes
 
 
-def evaluate(dist: Distances, choose: Callable[[Key], int], roots: list[Key]) -> Evaluation:
+def evaluate(dist: Distances, choose: Callable[[Key], int], roots: list[Key],
+             budget: int) -> Optional[Evaluation]:
+    """None when the strategy visits more than ``budget`` vertices (facts that do not matter
+    multiply them; the symbolic evaluation does not mind them)."""
     world, nq = dist.world, dist.nq
     value: dict[Key, tuple] = {}      # key -> (regret, worst, best, next key or None, cost)
     children: dict[Key, tuple] = {}   # expanded, not yet valued: (cost, outcomes)
@@ -48,6 +52,8 @@ def evaluate(dist: Distances, choose: Callable[[Key], int], roots: list[Key]) ->
                         return _failure(f"the strategy loops back to {world.region_names[x]}",
                                         dist, u)
                 children[v] = (edge[0], outs)
+                if len(children) + len(value) > budget:
+                    return None
                 stack.extend(u for u in outs if u not in value)
                 continue
             w, outs = children.pop(v)
