@@ -35,7 +35,7 @@ from .errors import SymregError
 from .files import atomic_output, write_atomic
 from .generate import FAMILIES, capacity
 
-COLUMNS = ("family", "size", "doors", "seed", "engine", "backend", "method", "status",
+COLUMNS = ("family", "size", "doors", "scale", "seed", "engine", "backend", "method", "status",
            "time_limit", "seconds", "wall_seconds", "peak_rss_mb", "bdd_nodes", "layers",
            "b_method", "regret", "winnable", "arena_vertices", "load_avg", "error")
 STATUSES = ("ok", "timeout", "memory", "error")
@@ -55,6 +55,7 @@ class BenchConfig:
     timeout: float = 300.0
     memory_limit_mb: Optional[float] = None   # kill a run whose RSS exceeds this
     paired: bool = False   # pair sizes[i] with doors[i] instead of every size with every count
+    scales: list[int] = field(default_factory=lambda: [1])   # every cost multiplied by each
 
     def runs(self) -> list[dict]:
         """The configurations, in run order (seeds innermost)."""
@@ -78,36 +79,34 @@ class BenchConfig:
         for size, doors in pairs:
             if doors > capacity(self.family, size) or doors < 0:
                 continue
-            for engine, backend in dict.fromkeys(engines):
-                for method in self.methods:
-                    for seed in self.seeds:
-                        runs.append({"family": self.family, "size": size, "doors": doors,
-                                     "seed": seed, "engine": engine, "backend": backend,
-                                     "method": method})
+            for scale in self.scales:
+                for engine, backend in dict.fromkeys(engines):
+                    for method in self.methods:
+                        for seed in self.seeds:
+                            runs.append({"family": self.family, "size": size, "doors": doors,
+                                         "scale": scale, "seed": seed, "engine": engine,
+                                         "backend": backend, "method": method})
         return runs
 
 
 # ----- the child ---------------------------------------------------------------------------------
 def child_run(params: dict) -> dict:
     """Generate, solve, measure, in this process (what the child process runs)."""
-    from .generate import as_spec, generate
+    from .generate import as_spec, generate, scale_costs
     from .solve import make_engine
 
     row: dict = {}
     t0 = time.perf_counter()
     try:
         _preload(params)  # imports (dd.cudd takes 0.2 s) are not the engine's time
-        spec = as_spec(generate(params["family"], params["size"], params["doors"], params["seed"]))
+        world = generate(params["family"], params["size"], params["doors"], params["seed"])
+        spec = as_spec(scale_costs(world, params.get("scale", 1)))
         t1 = time.perf_counter()
         engine = make_engine(spec, params["engine"],
                              params["backend"] if params["backend"] != "-" else "cudd")
-        t2 = time.perf_counter()
         solution = engine.solve(params["method"])
         stats = solution.stats
-        phases = stats.get("phases")
-        if not phases:  # the explicit engine: arena (with its best response) then the method
-            build = getattr(engine, "build_seconds", t2 - t1)
-            phases = {"arena": build, "solve": max(0.0, solution.seconds - build)}
+        phases = stats.get("phases", {})
         ev = solution.evaluation
         row.update(status="ok", seconds=solution.seconds, phases=phases,
                    bdd_nodes=stats.get("bdd_nodes"), layers=stats.get("layers"),
@@ -123,9 +122,10 @@ def child_run(params: dict) -> dict:
 
 
 def _preload(params: dict) -> None:
-    if params["engine"] == "explicit":
+    if params["engine"] in ("explicit", "search", "auto"):
         import symreg.explicit  # noqa: F401
-    else:
+        import symreg.search  # noqa: F401
+    if params["engine"] != "explicit":
         import symreg.symbolic  # noqa: F401
         if params["backend"] == "cudd":
             import dd.cudd  # noqa: F401
@@ -158,7 +158,8 @@ def _peak_rss_mb(pid: int) -> Optional[float]:
 
 def run_one(params: dict, timeout: float, memory_limit_mb: Optional[float] = None) -> dict:
     """One configuration in a child process: the child's row, or a timeout/memory/error row."""
-    row = {k: params[k] for k in ("family", "size", "doors", "seed", "engine", "backend", "method")}
+    row = {k: params[k] for k in ("family", "size", "doors", "scale", "seed", "engine", "backend",
+                                  "method")}
     row["load_avg"] = round(os.getloadavg()[0], 2)  # other work on the machine skews times
     command = [sys.executable, "-m", "symreg.bench", "--child", json.dumps(params)]
     with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err:
@@ -286,11 +287,11 @@ def write_csv(rows: list[dict], path: str | Path) -> None:
     write_atomic(path, to_csv(rows))
 
 
-INTS = ("size", "doors", "seed", "bdd_nodes", "layers", "regret", "arena_vertices")
+INTS = ("size", "doors", "scale", "seed", "bdd_nodes", "layers", "regret", "arena_vertices")
 FLOATS = ("seconds", "wall_seconds", "peak_rss_mb", "time_limit", "load_avg")
 
 
-RUN_KEY = ("family", "size", "doors", "seed", "engine", "backend", "method")
+RUN_KEY = ("family", "size", "doors", "scale", "seed", "engine", "backend", "method")
 
 
 def read_csv(paths: Iterable[str | Path]) -> list[dict]:
@@ -315,6 +316,7 @@ def read_csv(paths: Iterable[str | Path]) -> list[dict]:
                     row[k] = v == "True"
                 else:
                     row[k] = v
+            row.setdefault("scale", 1)  # CSVs from before cost scales
             if not set(RUN_KEY) | {"status"} <= row.keys():
                 raise SymregError(f"{path} is not a CSV written by symreg bench")
             key = tuple(row[k] for k in RUN_KEY)
@@ -324,7 +326,7 @@ def read_csv(paths: Iterable[str | Path]) -> list[dict]:
 
 
 # ----- summaries ---------------------------------------------------------------------------------
-GROUP = ("family", "size", "doors", "engine", "backend", "method")
+GROUP = ("family", "size", "doors", "scale", "engine", "backend", "method")
 
 
 def summarize(rows: list[dict]) -> list[dict]:
@@ -377,16 +379,18 @@ def _seconds(x: float, timeout: Optional[float]) -> str:
 def markdown(rows: list[dict]) -> str:
     """The summary as markdown tables: every configuration, then explicit vs symbolic."""
     summary = summarize(rows)
-    lines = ["| family | size | doors | engine | method | runs | median s | phases (median s) | "
-             "max RSS MiB | max BDD nodes | layers | B by | regret per seed | load |",
-             "|---|---:|---:|---|---|---:|---:|---|---:|---:|---:|---|---|---:|"]
+    lines = ["| family | size | doors | costs | engine | method | runs | median s | "
+             "phases (median s) | max RSS MiB | max BDD nodes | layers | B by | regret per seed | "
+             "load |",
+             "|---|---:|---:|---:|---|---|---:|---:|---|---:|---:|---:|---|---|---:|"]
     for s in summary:
         engine = s["engine"] + (f"/{s['backend']}" if s["backend"] != "-" else "")
         phases = ", ".join(f"{k} {v:.2f}" for k, v in s["phases"].items())
         runs = f"{s['ok']}/{s['runs']}" + ("" if s["ok"] == s["runs"] else f" ({s['statuses']})")
         regrets = " ".join("-" if r is None else str(r) for r in s["regrets"])
         lines.append(
-            f"| {s['family']} | {s['size']} | {s['doors']} | {engine} | {s['method']} | {runs} | "
+            f"| {s['family']} | {s['size']} | {s['doors']} | x{s['scale']} | {engine} | "
+            f"{s['method']} | {runs} | "
             f"{_seconds(s['median_seconds'], s['timeout'])} | {phases} | "
             f"{_fmt(s['max_rss_mb'], '.0f')} | {_fmt(s['max_bdd_nodes'], 'd')} | "
             f"{_fmt(s['median_layers'], 'g')} | {s['b_method'] or '-'} | {regrets} | "
@@ -399,36 +403,33 @@ def markdown(rows: list[dict]) -> str:
 
 
 def _versus(summary: list[dict]) -> str:
-    """Explicit against each symbolic backend, per (family, size, doors, method)."""
-    by = {}
-    for s in summary:
-        by[(s["family"], s["size"], s["doors"], s["method"], s["engine"], s["backend"])] = s
-    lines = []
-    for (family, size, doors, method, engine, backend), s in by.items():
-        if engine != "symbolic":
-            continue
-        e = by.get((family, size, doors, method, "explicit", "-"))
-        if e is None:
-            continue
-        es, ss = e["median_seconds"], s["median_seconds"]
-        if math.isinf(es) and math.isinf(ss):
-            ratio = "n/a"
-        elif math.isinf(es):
-            ratio = f">{e['timeout'] / ss:.0f}x" if e["timeout"] else "n/a"
-        elif math.isinf(ss):
-            ratio = "<1x"
-        else:
-            ratio = f"{es / ss:.1f}x" if ss > 0 else "n/a"
-        same = ("yes" if e["regrets"] == s["regrets"] else
-                "n/a" if None in e["regrets"] or None in s["regrets"] else "NO")
-        lines.append(f"| {family} | {size} | {doors} | {method} | "
-                     f"{_seconds(es, e['timeout'])} | {_seconds(ss, s['timeout'])} ({backend}) | "
-                     f"{ratio} | {same} |")
-    if not lines:
+    """The engines side by side, per world configuration (family, size, doors, costs, method),
+    with the fastest marked and whether every engine found the same regret per seed."""
+    engines = list(dict.fromkeys(_engine_name(s) for s in summary))
+    if len(engines) < 2:
         return ""
-    head = ["| family | size | doors | method | explicit median s | symbolic median s | "
-            "speed-up | same regrets |", "|---|---:|---:|---|---:|---:|---:|---|"]
-    return "\n".join(head + lines) + "\n"
+    by: dict[tuple, dict] = {}
+    for s in summary:
+        key = (s["family"], s["size"], s["doors"], s["scale"], s["method"])
+        by.setdefault(key, {})[_engine_name(s)] = s
+    lines = ["| family | size | doors | costs | method | " + " | ".join(
+        f"{e} median s" for e in engines) + " | same regrets |",
+        "|---|---:|---:|---:|---|" + "---:|" * len(engines) + "---|"]
+    for (family, size, doors, scale, method), row in by.items():
+        if len(row) < 2:
+            continue
+        cells = [_seconds(row[e]["median_seconds"], row[e]["timeout"]) if e in row else "-"
+                 for e in engines]
+        regrets = [s["regrets"] for s in row.values()]
+        same = ("n/a" if any(None in r for r in regrets) else
+                "yes" if all(r == regrets[0] for r in regrets) else "NO")
+        lines.append(f"| {family} | {size} | {doors} | x{scale} | {method} | "
+                     + " | ".join(cells) + f" | {same} |")
+    return "\n".join(lines) + "\n" if len(lines) > 2 else ""
+
+
+def _engine_name(s: dict) -> str:
+    return s["engine"] + (f"/{s['backend']}" if s["engine"] == "symbolic" else "")
 
 
 def _fmt(x, spec: str) -> str:

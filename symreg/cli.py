@@ -14,6 +14,7 @@ from . import __version__
 from .errors import ResourceLimit, SymregError
 from .files import write_atomic
 from .export import FORMATS, export_to
+from .generate import FAMILIES
 from .parser import load
 from .progress import Progress
 from .strategy import read as read_strategy
@@ -158,13 +159,11 @@ def _refuse_overwriting(output: str | None, source: str) -> None:
 
 
 def _generate(args) -> int:
-    from .generate import city, rooms
+    from .generate import generate, scale_costs
     from .printer import to_srg
 
-    if args.family == "city":
-        world = city(args.size, args.doors, args.seed)
-    else:
-        world = rooms(args.rooms, args.doors, args.seed)
+    size = args.rooms if args.family == "rooms" else args.size
+    world = scale_costs(generate(args.family, size, args.doors, args.seed), args.cost_scale)
     text = to_srg(world)
     if args.output:
         write_atomic(args.output, text)
@@ -181,7 +180,7 @@ def _bench(args) -> int:
     else:
         config = BenchConfig(args.family, args.sizes, args.doors, args.seeds, args.engines,
                              args.backends, args.methods, args.timeout, args.memory_limit,
-                             args.paired)
+                             args.paired, args.cost_scales)
         if not config.runs():
             raise SymregError("no configuration to run: every door count exceeds what its "
                               "size can hold")
@@ -278,17 +277,24 @@ def _arguments() -> argparse.ArgumentParser:
             ("city", "--size", "cells per side (>= 2)", "uncertain streets (at most (N-1)^2)",
              "a size x size street grid with two-way doors; firefighting task"),
             ("rooms", "--rooms", "rooms (>= 1)", "doors among the rooms' passages (at most 3N)",
-             "a corridor with one-way rooms whose exits may be doors; task F goal")):
+             "a corridor with one-way rooms whose exits may be doors; task F goal"),
+            ("patterns", "--size", "cells per side (>= 2)",
+             "cells with three successor patterns each (the doors' place in this family)",
+             "the city grid, every street known, some cells' successors hidden patterns")):
         g = family.add_parser(name, help=text)
         g.add_argument(size, type=int, required=True, metavar="N", help=size_help)
         g.add_argument("--doors", type=int, required=True, metavar="K", help=doors_help)
         g.add_argument("--seed", type=int, default=0, metavar="S")
+        g.add_argument("--cost-scale", type=int, default=1, metavar="F",
+                       help="multiply every cost by F (metric distances)")
         g.add_argument("-o", "--output", metavar="FILE", help="write here instead of stdout")
         g.set_defaults(run=_generate)
 
     p = sub.add_parser("bench", help="the scaling benchmark on generated worlds (one subprocess "
                                      "per run); CSV, markdown table, plot")
-    p.add_argument("--family", choices=("city", "rooms"), default="city")
+    p.add_argument("--family", choices=FAMILIES, default="city")
+    p.add_argument("--cost-scales", type=int, nargs="+", default=[1], metavar="F",
+                   help="run each world with every cost multiplied by each F")
     p.add_argument("--sizes", type=int, nargs="+", default=[4], metavar="N",
                    help="city side lengths, or room counts")
     p.add_argument("--doors", type=int, nargs="+", default=[4], metavar="K")

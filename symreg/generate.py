@@ -12,8 +12,12 @@ winnable with every door closed: the uncertain passages are shortcuts over a kno
   exits (ahead to the corridor, or back) may be doors, seen only from inside or also through a
   window from the corridor. A room whose exits are all unseen doors is a trap the robot must not
   enter, although the optimistic shortest path goes through it: there the restriction binds and
-  the symbolic engine computes B by forward search (``b_method`` "forward"). Task ``F goal``.
+  the symbolic engine computes B by forward search (``b_method`` "forward"). Task ``F goal``.- ``patterns(size, k, seed)``: the city grid with every street known and ``k`` cells whose
+  successors follow one of three patterns (the paper's own model), seen on arrival; every
+  pattern keeps the cell's streets of the spanning tree, so every world stays winnable.
 
+``scale_costs(world, factor)`` multiplies every cost (metric distances: the same world with
+costs x10 should cost an engine no more than twice as much).
 """
 
 from __future__ import annotations
@@ -21,12 +25,12 @@ from __future__ import annotations
 import random
 
 from .errors import SymregError
-from .model import CLOSED, OPEN, Door, Edge, Environment, Region, World
+from .model import CLOSED, OPEN, Door, Edge, Environment, Pattern, Region, World
 from .parser import Spec, parse
 from .printer import to_srg
 
 FIREFIGHTING_TASK = "(!fire U extinguisher) & F fire"
-FAMILIES = ("city", "rooms")
+FAMILIES = ("city", "rooms", "patterns")
 
 
 # ----- the city grid ---------------------------------------------------------------------------
@@ -194,6 +198,72 @@ def rooms(rooms: int, doors: int, seed: int = 0) -> World:
     return _world(f"rooms{n}_d{doors}_s{seed}", regions, hall[0], edges, door_list, "F goal", rng)
 
 
+# ----- the city grid with successor patterns ----------------------------------------------------
+def patterns_capacity(size: int) -> int:
+    """An upper bound on the pattern cells of ``patterns(size, ...)``: every cell but the start
+    and the fire (a cell qualifies when at least two of its streets are off the tree)."""
+    return size * size - 2 if size >= 2 else 0
+
+
+def patterns(size: int, k: int, seed: int = 0) -> World:
+    """``city(size, 0, seed)`` with ``k`` cells ``successors``-gated: three distinct options,
+    each the cell's tree streets plus a random subset of its other streets (names, labels,
+    costs and task as the city's). Environments: ``first`` (every option 1), ``random``."""
+    _check_int("patterns", k)
+    base = city(size, 0, seed)
+    rng = random.Random(seed)
+    tree = _tree_neighbours(base)
+    cells = [r.name for r in base.regions if r.name != base.start and "fire" not in r.labels]
+    rng.shuffle(cells)
+    chosen = []
+    for x in cells:
+        others = sorted(e.target for e in base.out_edges[x] if e.target not in tree[x])
+        if len(chosen) < k and len(others) >= 2:
+            options = set()
+            while len(options) < 3:
+                extra = frozenset(o for o in others if rng.random() < 0.5)
+                options.add(frozenset(tree[x]) | extra)
+            chosen.append(Pattern(x, tuple(sorted(options, key=sorted))))
+    if len(chosen) < k:
+        raise SymregError(f"a {size}x{size} grid (seed {seed}) has {len(chosen)} cells that can "
+                          f"have three successor patterns, fewer than {k}")
+    chosen.sort(key=lambda p: base.region_index[p.region])
+    values = tuple(rng.randrange(3) for _ in chosen)
+    return World(f"patterns{size}_p{k}_s{seed}", base.regions, base.start, base.edges, (),
+                 tuple(chosen), base.task, (Environment("first", (0,) * k),
+                                            Environment("random", values)))
+
+
+def _tree_neighbours(world: World) -> dict[str, set]:
+    """The streets every world keeps: a breadth-first spanning tree of the known grid, built
+    so that the fire stays a leaf (as in ``city``); it is rebuilt from the world itself."""
+    fire = next(r.name for r in world.regions if "fire" in r.labels)
+    tree: dict[str, set] = {r.name: set() for r in world.regions}
+    seen, todo = {world.start}, [world.start]
+    while todo:
+        x = todo.pop(0)
+        if x == fire:
+            continue
+        for e in world.out_edges[x]:
+            if e.target not in seen:
+                seen.add(e.target)
+                tree[x].add(e.target)
+                tree[e.target].add(x)
+                todo.append(e.target)
+    return tree
+
+
+def scale_costs(world: World, factor: int) -> World:
+    """The same world with every cost multiplied by ``factor``."""
+    _check_int("cost scale", factor)
+    if factor < 1:
+        raise SymregError(f"the cost scale must be at least 1 (got {factor})")
+    edges = tuple(Edge(e.source, e.target, e.cost * factor, e.door) for e in world.edges)
+    return World(world.name if factor == 1 else f"{world.name}_x{factor}", world.regions,
+                 world.start, edges, world.doors, world.patterns, world.task,
+                 world.environments)
+
+
 # ----- shared ------------------------------------------------------------------------------------
 def _world(name, regions, start, edges, doors, task, rng: random.Random) -> World:
     k = len(doors)
@@ -214,6 +284,8 @@ def generate(family: str, size: int, doors: int, seed: int = 0) -> World:
         return city(size, doors, seed)
     if family == "rooms":
         return rooms(size, doors, seed)
+    if family == "patterns":
+        return patterns(size, doors, seed)
     raise SymregError(f"unknown world family {family!r}; choose one of {', '.join(FAMILIES)}")
 
 
@@ -223,6 +295,8 @@ def capacity(family: str, size: int) -> int:
         return city_capacity(size)
     if family == "rooms":
         return rooms_capacity(size)
+    if family == "patterns":
+        return patterns_capacity(size)
     raise SymregError(f"unknown world family {family!r}; choose one of {', '.join(FAMILIES)}")
 
 

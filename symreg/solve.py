@@ -23,13 +23,13 @@ ENGINES = ("auto", "symbolic", "search", "explicit")
 def make_engine(spec: Spec, engine: str = "auto", backend: str = "cudd",
                 progress: Progress = SILENT, max_memory: Optional[int] = None,
                 reorder: bool = False) -> Engine:
-    """The engine for a spec. ``auto`` is the search engine where it is exact on its own
-    (worlds whose hidden facts are all doors) and the symbolic engine elsewhere.
+    """The engine for a spec. ``auto`` is the search engine where knowledge matters (door
+    worlds with many doors, ``search.suits``) and the symbolic engine elsewhere.
     ``max_memory`` is in bytes (CUDD's limit for the symbolic engine, the process's resident
     size for the search engine); ``backend`` and ``reorder`` concern BDDs only."""
     if engine == "auto":
-        from .search import supports
-        engine = "search" if supports(spec.world) else "symbolic"
+        from .search import suits
+        engine = "search" if suits(spec.world) else "symbolic"
     if engine == "explicit":
         from .explicit import ExplicitEngine
         return ExplicitEngine(spec)

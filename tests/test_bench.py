@@ -13,7 +13,7 @@ from symreg.bench import (COLUMNS, BenchConfig, markdown, plot, read_csv, run_be
 from symreg.cli import main
 from symreg.errors import SymregError
 
-TINY = {"family": "city", "size": 3, "doors": 2, "seed": 0, "engine": "symbolic",
+TINY = {"family": "city", "size": 3, "doors": 2, "scale": 1, "seed": 0, "engine": "symbolic",
         "backend": "cudd", "method": "exact"}
 
 
@@ -25,8 +25,8 @@ def test_tiny_bench_through_the_cli(tmp_path, capsys):
                  "-o", str(out), "--plot", str(png)])
     assert code == 0
     captured = capsys.readouterr()
-    assert "| city | 3 | 2 | symbolic/cudd | exact | 1/1 |" in captured.out
-    assert "| city | 3 | 2 | explicit | exact | 1/1 |" in captured.out
+    assert "| city | 3 | 2 | x1 | symbolic/cudd | exact | 1/1 |" in captured.out
+    assert "| city | 3 | 2 | x1 | explicit | exact | 1/1 |" in captured.out
     assert "same regrets" in captured.out
     assert len([l for l in captured.err.splitlines() if l.startswith("[")]) == 2  # progress
     with open(out) as f:
@@ -122,7 +122,7 @@ def test_summary_medians_and_versus_table(tmp_path):
     assert summary["explicit"]["median_seconds"] == 30.0   # the timeout counts as slowest
     assert summary["explicit"]["regrets"] == [1, None, 1]
     table = markdown(rows)
-    assert "| city | 3 | 2 | exact | 30.00 | 0.20 (cudd) | 150.0x | n/a |" in table
+    assert "| city | 3 | 2 | x1 | exact | 0.20 | 30.00 | n/a |" in table
     path = tmp_path / "rows.csv"
     write_csv(rows, path)
     again = read_csv([path])

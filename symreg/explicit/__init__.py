@@ -71,6 +71,8 @@ class ExplicitEngine:
         strategy = TableStrategy(table, self.world, self.spec.automaton)
         evaluation = evaluate(self.arena, self.best, strategy.choose)
         seconds = time.perf_counter() - start + self.build_seconds
+        stats["phases"] = {"arena": round(self.build_seconds, 4),
+                           "solve": round(seconds - self.build_seconds, 4)}
         return Solution(world=self.world.name, method=method, engine=self.name, winnable=True,
                         evaluation=evaluation, strategy=strategy, claimed_regret=claimed,
                         seconds=seconds, stats=stats)

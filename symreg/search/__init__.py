@@ -33,13 +33,23 @@ from .evaluate import evaluate, key_of, knowledge
 from .game import Game, Key
 
 
-EVALUATION_BUDGET = 300_000
-"""Vertices the one-by-one evaluation may visit before the symbolic one takes over."""
+EVALUATION_BUDGET = 50_000_000
+"""Vertices times product states the one-by-one evaluation may visit before the symbolic one
+takes over (each new knowledge there may cost a distance over the product graph)."""
 
 
 def supports(world: World) -> bool:
     """Whether the search engine solves this world itself (every hidden fact a door)."""
     return all(f.kind == "door" for f in world.facts)
+
+
+def suits(world: World) -> bool:
+    """``--engine auto``'s rule: the search where knowledge matters (door worlds where at
+    least one passage in ten is a door, or small ones), the symbolic layers where few doors
+    sit in a large map: there the facts that do not matter multiply the search's vertices and
+    cost the BDDs nothing (BENCHMARKS.md: a 32x32 city with 120 doors, 6 % of its streets)."""
+    gated = sum(e.door is not None for e in world.edges)
+    return supports(world) and (10 * gated >= len(world.edges) or len(world.regions) <= 64)
 
 
 class SearchStrategy:
@@ -123,7 +133,8 @@ class SearchEngine:
         choose = game.choose if game else self._free_space_plan()
         t1 = time.perf_counter()
         with self.progress.phase("exact evaluation"):
-            evaluation = evaluate(self.dist, choose, self.roots, EVALUATION_BUDGET)
+            evaluation = evaluate(self.dist, choose, self.roots,
+                                  EVALUATION_BUDGET // len(self.dist.back))
             if evaluation is not None:
                 strategy, stats["evaluation"] = SearchStrategy(self.dist, choose), "search"
             elif game is None:
