@@ -8,6 +8,7 @@ import os
 import signal
 import sys
 from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 
 from . import __version__
@@ -29,6 +30,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = _arguments()
     args = parser.parse_args(argv)
     try:
+        _check_paths(args)
         with _time_limit(getattr(args, "time_limit", None)):  # bench has its own per run
             return args.run(args)
     except SymregError as error:
@@ -40,6 +42,63 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # piped into `head`: stop quietly (Python's documented recipe)
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_OK
+
+
+# ----- input and output files ---------------------------------------------------------------
+# Every file argument is declared with `_input` or `_output`; `_check_paths` checks them all
+# before a command runs: no output may be an input of the same command or another output.
+@dataclass(frozen=True)
+class _Output:
+    dest: str
+    flag: str
+    suffixes: tuple[str, ...] = ()     # what the writer produces; another suffix is refused
+    companion: str | None = None       # a second file written next to it with this suffix
+
+
+def _input(p: argparse.ArgumentParser, *flags: str, **options) -> None:
+    action = p.add_argument(*flags, **options)
+    p.set_defaults(inputs=(p.get_default("inputs") or ()) + ((action.dest, flags[-1]),))
+
+
+def _output(p: argparse.ArgumentParser, *flags: str, suffixes: tuple[str, ...] = (),
+            companion: str | None = None, **options) -> None:
+    action = p.add_argument(*flags, **options)
+    rule = _Output(action.dest, flags[-1], suffixes, companion)
+    p.set_defaults(outputs=(p.get_default("outputs") or ()) + (rule,))
+
+
+def _paths(value) -> list[str]:
+    return [] if value is None else [value] if isinstance(value, str) else list(value)
+
+
+def _check_paths(args) -> None:
+    """Refuse an output that would overwrite an input or another output (after resolving
+    symbolic links; hard links too, for files that exist), and a suffix its writer ignores."""
+    taken = [(path, f"the input {path}") for dest, _ in getattr(args, "inputs", ())
+             for path in _paths(getattr(args, dest))]
+    for rule in getattr(args, "outputs", ()):
+        for path in _paths(getattr(args, rule.dest)):
+            written = [path] + ([str(Path(path).with_suffix(rule.companion))]
+                                if rule.companion else [])
+            for out in written:
+                for other, what in taken:
+                    if _same_file(out, other):
+                        raise SymregError(f"refusing to write {out} ({rule.flag}): it is "
+                                          f"{what}")
+                taken.append((out, f"written by {rule.flag} too"))
+            suffix = Path(path).suffix.lower()
+            if rule.suffixes and suffix not in rule.suffixes:
+                raise SymregError(f"{rule.flag} writes {' or '.join(rule.suffixes)} files; "
+                                  f"{path} has the suffix {suffix or '(none)'!r}")
+
+
+def _same_file(a: str, b: str) -> bool:
+    if Path(a).resolve() == Path(b).resolve():
+        return True
+    try:
+        return os.path.samefile(a, b)
+    except OSError:  # one of them does not exist yet
+        return False
 
 
 def _load(path: str):
@@ -96,7 +155,6 @@ def _time_limit(seconds: float | None):
 
 def _solve(args) -> int:
     spec = _load(args.spec)
-    _refuse_overwriting(args.output, args.spec)
     engine = _engine(args, spec)
     solution = engine.solve(args.method)
     if args.output and solution.strategy is not None:
@@ -143,7 +201,6 @@ def _compare(args) -> int:
 
 
 def _export(args) -> int:
-    _refuse_overwriting(args.output, args.strategy)
     data = export_to(read_strategy(args.strategy), args.format, args.output)
     if data is not None:
         if isinstance(data, bytes):
@@ -151,11 +208,6 @@ def _export(args) -> int:
         else:
             sys.stdout.write(data)
     return EXIT_OK
-
-
-def _refuse_overwriting(output: str | None, source: str) -> None:
-    if output and Path(output).resolve() == Path(source).resolve():
-        raise SymregError(f"refusing to overwrite the input {source} with an output")
 
 
 def _generate(args) -> int:
@@ -236,38 +288,40 @@ def _arguments() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(required=True, metavar="COMMAND")
 
     p = sub.add_parser("check", help="parse, validate and translate specs; print their sizes")
-    p.add_argument("specs", nargs="+", metavar="SPEC")
+    _input(p, "specs", nargs="+", metavar="SPEC")
     p.add_argument("--json", action="store_true")
     p.set_defaults(run=_check)
 
     p = sub.add_parser("dfa", help="print the task's automaton (HOA)")
-    p.add_argument("spec", metavar="SPEC")
+    _input(p, "spec", metavar="SPEC")
     p.set_defaults(run=_dfa)
 
     p = sub.add_parser("solve", help="synthesize a strategy; report its exact regret and costs")
-    p.add_argument("spec", metavar="SPEC")
-    p.add_argument("-o", "--output", metavar="STRATEGY", help="write the strategy file (JSON)")
+    _input(p, "spec", metavar="SPEC")
+    _output(p, "-o", "--output", metavar="STRATEGY", help="write the strategy file (JSON)")
     _engine_options(p)
     p.set_defaults(run=_solve)
 
     p = sub.add_parser("simulate", help="run the strategy in one named environment")
-    p.add_argument("spec", metavar="SPEC")
+    _input(p, "spec", metavar="SPEC")
     p.add_argument("--env", required=True, metavar="NAME", help="a named environment of the spec")
-    p.add_argument("--strategy", metavar="FILE",
+    _input(p, "--strategy", metavar="FILE",
                    help="execute this strategy file instead of solving")
-    p.add_argument("--plot", metavar="FILE", help="draw the run over the map (PNG)")
+    _output(p, "--plot", metavar="FILE", suffixes=(".png",),
+            help="draw the run over the map (PNG)")
     _engine_options(p)
     p.set_defaults(run=_simulate)
 
     p = sub.add_parser("export", help="a strategy file as a decision diagram or raw BDD")
-    p.add_argument("strategy", metavar="STRATEGY")
+    _input(p, "strategy", metavar="STRATEGY")
     p.add_argument("--format", choices=FORMATS, default="dot")
-    p.add_argument("-o", "--output", metavar="OUT", help="write here instead of stdout")
+    _output(p, "-o", "--output", metavar="OUT", help="write here instead of stdout")
     p.set_defaults(run=_export)
 
     p = sub.add_parser("compare", help="all methods side by side")
-    p.add_argument("spec", metavar="SPEC")
-    p.add_argument("--plot", metavar="FILE", help="bar chart of the methods (PNG)")
+    _input(p, "spec", metavar="SPEC")
+    _output(p, "--plot", metavar="FILE", suffixes=(".png",),
+            help="bar chart of the methods (PNG)")
     _engine_options(p, method=False)
     p.set_defaults(run=_compare)
 
@@ -287,7 +341,7 @@ def _arguments() -> argparse.ArgumentParser:
         g.add_argument("--seed", type=int, default=0, metavar="S")
         g.add_argument("--cost-scale", type=int, default=1, metavar="F",
                        help="multiply every cost by F (metric distances)")
-        g.add_argument("-o", "--output", metavar="FILE", help="write here instead of stdout")
+        _output(g, "-o", "--output", metavar="FILE", help="write here instead of stdout")
         g.set_defaults(run=_generate)
 
     p = sub.add_parser("bench", help="the scaling benchmark on generated worlds (one subprocess "
@@ -308,10 +362,11 @@ def _arguments() -> argparse.ArgumentParser:
                    help="per run (default 300)")
     p.add_argument("--memory-limit", type=float, default=None, metavar="MIB",
                    help="kill a run whose resident memory exceeds this")
-    p.add_argument("-o", "--output", metavar="FILE",
-                   help="write the runs as CSV here and the table next to it (.md)")
-    p.add_argument("--plot", metavar="PNG", help="plot median seconds against doors")
-    p.add_argument("--from-csv", nargs="+", metavar="CSV",
+    _output(p, "-o", "--output", metavar="FILE", companion=".md",
+            help="write the runs as CSV here and the table next to it (.md)")
+    _output(p, "--plot", metavar="PNG", suffixes=(".png",),
+            help="plot median seconds against doors")
+    _input(p, "--from-csv", nargs="+", metavar="CSV",
                    help="do not run: read these CSV files (for the table and --plot)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
     p.set_defaults(run=_bench)

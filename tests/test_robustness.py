@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import random
 import re
+from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -119,3 +120,66 @@ def test_inputs_are_never_overwritten(srg_file, cli, tmp_path):
     saved = strategy.read_bytes()
     assert cli("export", strategy, "-o", strategy).code == 2
     assert strategy.read_bytes() == saved
+
+
+@pytest.mark.parametrize("link", ["same", "symlink", "hardlink"])
+@pytest.mark.parametrize("command", [
+    ["simulate", "{spec}", "--env", "e", "--plot", "{out}"],
+    ["compare", "{spec}", "--plot", "{out}"],
+    ["solve", "{spec}", "-o", "{out}"],
+    ["simulate", "{spec}", "--env", "e", "--strategy", "{strategy}", "--plot", "{strategy_out}"],
+    ["export", "{strategy}", "-o", "{strategy_out}"],
+    ["bench", "--from-csv", "{csv}", "--plot", "{csv_out}"],
+])
+def test_no_output_overwrites_an_input(srg_file, cli, tmp_path, link, command):
+    """Every output option of every command goes through one check, also through links."""
+    spec = srg_file("region a\nregion c\nregion b : t\nstart a\ndoor d : a -> b cost 1\n"
+                    "edge a -> c cost 2\nedge c -> b cost 3\ntask \"F t\"\nenvironment e { d open }\n")
+    strategy, csv = tmp_path / "s.json", tmp_path / "runs.csv"
+    assert cli("solve", spec, "-o", strategy, "--quiet").code == 0
+    csv.write_text("family,size\n")
+
+    def alias(target):
+        if link == "same":
+            return target
+        alias = tmp_path / f"alias{target.suffix}"
+        alias.unlink(missing_ok=True)
+        (alias.symlink_to if link == "symlink" else alias.hardlink_to)(target)
+        return alias
+
+    names = {"spec": spec, "strategy": strategy, "csv": csv}
+    argv = [part.format(out=alias(spec), strategy_out=alias(strategy), csv_out=alias(csv),
+                        **names) for part in command]
+    before = {path: path.read_bytes() for path in names.values()}
+    result = cli(*argv)
+    assert result.code == 2 and "refusing to write" in result.err, result
+    assert {path: path.read_bytes() for path in names.values()} == before
+
+
+def test_every_output_option_is_declared():
+    """New commands cannot bypass the check: each option that writes a file is declared."""
+    import argparse
+    from symreg.cli import _arguments
+
+    def parsers(p):
+        yield p
+        for action in p._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                for sub in action.choices.values():
+                    yield from parsers(sub)
+
+    for p in parsers(_arguments()):
+        declared = {rule.dest for rule in p.get_default("outputs") or ()}
+        for action in p._actions:
+            if action.dest in ("output", "plot"):
+                assert action.dest in declared, (p.prog, action.dest)
+
+
+def test_two_outputs_of_one_command_differ_and_plots_are_png(cli, tmp_path):
+    result = cli("bench", "-o", tmp_path / "runs.md")     # the CSV and its .md table
+    assert result.code == 2 and "refusing to write" in result.err
+    spec = Path(__file__).resolve().parent.parent / "specs" / "motivating.srg"
+    plot = tmp_path / "run.svg"
+    result = cli("simulate", spec, "--env", "wall", "--plot", plot, "--quiet")
+    assert result.code == 2 and "--plot writes .png files" in result.err
+    assert not plot.exists()
