@@ -19,6 +19,7 @@ from .generate import FAMILIES
 from .parser import load
 from .progress import Progress
 from .strategy import read as read_strategy
+from .symbolic.backend import bdd_limit
 from .strategy import save
 from .report import format_comparison, format_run, format_solution
 from .solve import ENGINES, METHODS, compare, make_engine, simulate, simulate_strategy_file
@@ -31,8 +32,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         _check_paths(args)
-        with _time_limit(getattr(args, "time_limit", None)):  # bench has its own per run
-            return args.run(args)
+        with _time_limit(getattr(args, "time_limit", None)), bdd_limit(_max_memory(args)):
+            return args.run(args)  # (bench has its own limits per run)
     except SymregError as error:
         print(error, file=sys.stderr)
         return EXIT_ERROR
@@ -128,9 +129,14 @@ def _dfa(args) -> int:
 
 def _engine(args, spec):
     """The engine the options ask for, with its progress bars and memory limit."""
-    max_memory = int(args.max_memory * 2**20) if args.max_memory else None
     return make_engine(spec, args.engine, args.backend, Progress.for_terminal(args.quiet),
-                       max_memory, args.reorder)
+                       _max_memory(args), args.reorder)
+
+
+def _max_memory(args) -> int | None:
+    """--max-memory in bytes (outside the engine too: saving a strategy uses its BDDs)."""
+    mib = getattr(args, "max_memory", None)
+    return int(mib * 2**20) if mib else None
 
 
 @contextmanager
@@ -231,7 +237,7 @@ def _bench(args) -> int:
         rows = read_csv(args.from_csv)
     else:
         config = BenchConfig(args.family, args.sizes, args.doors, args.seeds, args.engines,
-                             args.backends, args.methods, args.timeout, args.memory_limit,
+                             args.backends, args.methods, args.timeout, args.max_memory,
                              args.paired, args.cost_scales)
         if not config.runs():
             raise SymregError("no configuration to run: every door count exceeds what its "
@@ -360,7 +366,7 @@ def _arguments() -> argparse.ArgumentParser:
     p.add_argument("--methods", nargs="+", choices=METHODS, default=["exact"])
     p.add_argument("--timeout", type=float, default=300.0, metavar="SECONDS",
                    help="per run (default 300)")
-    p.add_argument("--memory-limit", type=float, default=None, metavar="MIB",
+    p.add_argument("--max-memory", type=_positive, default=None, metavar="MiB",
                    help="kill a run whose resident memory exceeds this")
     _output(p, "-o", "--output", metavar="FILE", companion=".md",
             help="write the runs as CSV here and the table next to it (.md)")
@@ -368,6 +374,6 @@ def _arguments() -> argparse.ArgumentParser:
             help="plot median seconds against doors")
     _input(p, "--from-csv", nargs="+", metavar="CSV",
                    help="do not run: read these CSV files (for the table and --plot)")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
     p.set_defaults(run=_bench)
     return parser

@@ -47,7 +47,7 @@ def test_tiny_bench_through_the_cli(tmp_path, capsys):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bench.csv", "bench.md", "bench.png"]
 
     # Re-reading the CSV gives the same table without running anything.
-    assert main(["bench", "--from-csv", str(out), "-q"]) == 0
+    assert main(["bench", "--from-csv", str(out), "--quiet"]) == 0
     assert capsys.readouterr().out == captured.out
 
 

@@ -110,6 +110,26 @@ def test_memory_limit(srg_file, cli, tmp_path):
     assert not output.exists()
 
 
+def test_every_bdd_failure_under_a_memory_limit_is_the_limit(srg_file, cli, tmp_path):
+    """Here CUDD fails inside a cofactor, which dd reports as RuntimeError, not ValueError."""
+    path = srg_file(to_srg(city(24, 100, seed=1)))
+    output = tmp_path / "s.json"
+    result = cli("solve", path, "--quiet", "--max-memory", "9", "-o", output)
+    assert result.code == 2, result
+    assert result.err == ("the BDD package reached its memory limit of 9 MiB; raise "
+                          "--max-memory or try a smaller world\n")
+    assert not output.exists()
+
+
+def test_one_option_vocabulary():
+    """An option means one thing with one spelling in every command (bench included)."""
+    from symreg.cli import _arguments
+    sub = next(a for a in _arguments()._actions if a.choices and "bench" in a.choices)
+    spellings = {o for p in sub.choices.values() for a in p._actions for o in a.option_strings}
+    assert {"--quiet", "--max-memory", "--timeout"} <= spellings
+    assert not spellings & {"-q", "--memory-limit"}
+
+
 def test_inputs_are_never_overwritten(srg_file, cli, tmp_path):
     path = srg_file(to_srg(city(3, 2, seed=0)))
     before = path.read_bytes()

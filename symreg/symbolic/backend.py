@@ -15,6 +15,31 @@ from ..errors import ResourceLimit, SymregError
 BACKENDS = ("cudd", "autoref")
 
 
+@contextmanager
+def bdd_limit(max_memory: Optional[int]):
+    """Turn a failure of the BDD package into one plain ResourceLimit: under a memory limit
+    (bytes) any exception raised inside dd (CUDD answers NULL, which dd reports as ValueError
+    or as RuntimeError, e.g. "cofactor failed"), and without one CUDD's NULL; Python's
+    MemoryError too."""
+    try:
+        yield
+    except MemoryError:
+        raise ResourceLimit("symreg ran out of memory") from None
+    except (ValueError, RuntimeError) as error:
+        if not (_raised_in_dd(error) if max_memory else "NULL" in str(error)):
+            raise
+        limit = f" of {max_memory // 2**20} MiB" if max_memory else ""
+        raise ResourceLimit(f"the BDD package reached its memory limit{limit}; raise "
+                            "--max-memory or try a smaller world") from None
+
+
+def _raised_in_dd(error: BaseException) -> bool:
+    tb = error.__traceback__
+    while tb.tb_next is not None:
+        tb = tb.tb_next
+    return tb.tb_frame.f_globals.get("__name__", "").split(".")[0] == "dd"
+
+
 class Backend:
     """``max_memory`` (bytes) is CUDD's limit; reaching it is a ResourceLimit (``guard``)."""
 
@@ -35,20 +60,9 @@ class Backend:
             raise SymregError(f"unknown BDD backend {name!r}; choose one of {', '.join(BACKENDS)}")
         self.name, self.reorder, self.max_memory = name, reorder, max_memory
 
-    @contextmanager
     def guard(self):
-        """Turn CUDD's failure at its memory limit (dd raises ValueError on a NULL node) and
-        Python's MemoryError into one plain ResourceLimit."""
-        try:
-            yield
-        except MemoryError:
-            raise ResourceLimit("symreg ran out of memory") from None
-        except ValueError as error:
-            if "NULL" not in str(error):
-                raise
-            limit = f" of {self.max_memory // 2**20} MiB" if self.max_memory else ""
-            raise ResourceLimit(f"the BDD package reached its memory limit{limit}; raise "
-                                "--max-memory or try a smaller world") from None
+        """Where a limit is set, every failure of the BDD package is the limit's sentence."""
+        return bdd_limit(self.max_memory)
 
     def declare(self, names: Iterable[str]) -> None:
         self.manager.declare(*names)
