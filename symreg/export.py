@@ -18,8 +18,7 @@ from pathlib import Path
 
 from .errors import SymregError
 from .files import write_atomic
-from .strategy import StrategyFile, from_nodes
-from .symbolic.backend import Backend
+from .strategy import StrategyFile
 from .symbolic.encoding import Layout
 
 FORMATS = ("dot", "svg", "json", "dddmp")
@@ -28,11 +27,8 @@ FORMATS = ("dot", "svg", "json", "dddmp")
 class _Diagram:
     def __init__(self, file: StrategyFile):
         doc = file.doc
-        self.layout = Layout.from_json(doc["layout"])
-        self.bdd = Backend("cudd")
-        self.bdd.declare(self.layout.order)
-        roots = from_nodes(self.bdd, doc["bdd"]["nodes"], doc["bdd"]["roots"],
-                           list(self.layout.order))
+        self.layout = file.layout
+        self.bdd, roots = file.bdds()
         self.moves, self.stop, self.care = roots["moves"], roots["stop"], roots["reachable"]
         self.regions = [name for name, _ in doc["regions"]]
         L = self.layout
@@ -147,10 +143,8 @@ def export(file: StrategyFile, fmt: str) -> str | bytes:
                            "roots": bdd["roots"], "node_format": "[variable index, low, high]; "
                            "ids 0 and 1 are false and true"}, sort_keys=True) + "\n"
     if fmt == "dddmp":
-        layout = Layout.from_json(doc["layout"])
-        bdd = Backend("cudd")
-        bdd.declare(layout.order)
-        moves = from_nodes(bdd, doc["bdd"]["nodes"], doc["bdd"]["roots"], list(layout.order))["moves"]
+        bdd, roots = file.bdds()
+        moves = roots["moves"]
         with tempfile.TemporaryDirectory() as scratch:
             path = Path(scratch) / "moves.dddmp"
             bdd.manager.dump(str(path), [moves], filetype="dddmp")

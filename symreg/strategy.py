@@ -25,14 +25,13 @@ from .symbolic.backend import Backend
 from .symbolic.encoding import Encoding, Layout
 
 FORMAT = "symreg-strategy"
-VERSION = 1
+VERSION = 2
 MAX_FILE_BYTES = 256 * 1024 * 1024
 
 
-def model_hash(world: World) -> str:
-    """A hash of everything a strategy depends on (not the world's name or its named
-    environments), stable across runs and PYTHONHASHSEED values."""
-    model = {
+def _model(world: World) -> dict:
+    """Everything a strategy depends on (not the world's name or its named environments)."""
+    return {
         "regions": [[r.name, sorted(r.labels)] for r in world.regions],
         "start": world.start,
         "edges": [[e.source, e.target, e.cost, e.door] for e in world.edges],
@@ -40,8 +39,30 @@ def model_hash(world: World) -> str:
         "patterns": [[p.region, [sorted(o) for o in p.options]] for p in world.patterns],
         "task": world.task,
     }
-    text = json.dumps(model, sort_keys=True, separators=(",", ":"))
+
+
+def _sha256(data) -> str:
+    """Of canonical JSON: stable across runs and PYTHONHASHSEED values."""
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()
+
+
+def model_hash(world: World) -> str:
+    return _sha256(_model(world))
+
+
+def model_parts(world: World) -> dict[str, str]:
+    """A hash per part of the model, to say what changed when a file's world did."""
+    return {part: _sha256(value) for part, value in _model(world).items()}
+
+
+PART_NAMES = {"regions": "regions", "start": "start region", "edges": "edges", "doors": "doors",
+              "patterns": "successor patterns", "task": "task"}
+
+
+def content_digest(doc: dict) -> str:
+    """A hash of a strategy file's content (all but the digest itself): an edit shows."""
+    return _sha256({key: value for key, value in doc.items() if key != "digest"})
 
 
 # ----- BDDs as node tables ----------------------------------------------------------------
@@ -72,15 +93,11 @@ def to_nodes(bdd, roots: dict, order: list[str]) -> tuple[list, dict]:
 
 
 def from_nodes(bdd, nodes: list, roots: dict, order: list[str]) -> dict:
+    """The BDDs of a node table (checked by ``read``) in ``bdd``, which declares ``order``."""
     built = [bdd.false, bdd.true]
-    for i, (var, low, high) in enumerate(nodes):
-        if not (0 <= var < len(order) and 0 <= low < i + 2 and 0 <= high < i + 2):
-            raise StrategyFileError(f"the strategy file's BDD node {i + 2} is malformed")
+    for var, low, high in nodes:
         built.append(bdd.manager.ite(bdd.var(order[var]), built[high], built[low]))
-    try:
-        return {name: built[i] for name, i in roots.items()}
-    except (IndexError, TypeError):
-        raise StrategyFileError("the strategy file's BDD roots are malformed") from None
+    return {name: built[i] for name, i in roots.items()}
 
 
 # ----- writing ------------------------------------------------------------------------------
@@ -104,7 +121,7 @@ def dumps(solution, engine) -> str:
                                       "reachable": reachable}, order)
     doc = {
         "format": FORMAT, "version": VERSION,
-        "world": world.name, "model_hash": model_hash(world),
+        "world": world.name, "model_hash": model_hash(world), "model_parts": model_parts(world),
         "method": solution.method,
         "values": {k: solution.to_json().get(k) for k in
                    ("regret", "worst_case_cost", "best_case_cost", "claimed_regret")},
@@ -117,12 +134,15 @@ def dumps(solution, engine) -> str:
                             for q in range(dfa.num_states)]},
         "bdd": {"nodes": nodes, "roots": roots},
     }
+    doc["digest"] = content_digest(doc)
     return json.dumps(doc, sort_keys=True, separators=(",", ":")) + "\n"
 
 
 # ----- reading ------------------------------------------------------------------------------
 @dataclass
 class StrategyFile:
+    """A strategy file that ``read`` checked whole: schema, cross-references, digest."""
+
     doc: dict
     path: str
 
@@ -130,19 +150,42 @@ class StrategyFile:
     def method(self) -> str:
         return self.doc["method"]
 
+    @property
+    def layout(self) -> Layout:
+        return Layout.from_json(self.doc["layout"])
+
+    def bdds(self, backend: str = "cudd") -> tuple:
+        """(a fresh manager of ``backend`` in the layout's order, {"moves", "stop", "reachable"})."""
+        from .symbolic.backend import Backend
+        order = list(self.layout.order)
+        bdd = Backend(backend)
+        bdd.declare(order)
+        return bdd, from_nodes(bdd, self.doc["bdd"]["nodes"], self.doc["bdd"]["roots"], order)
+
     def check_world(self, world: World) -> None:
-        if self.doc["model_hash"] != model_hash(world):
-            raise StrategyFileError(f"{self.path} was made for another world "
-                                    f"({self.doc['world']!r}), not for {world.name!r}")
+        if self.doc["model_hash"] == model_hash(world):
+            return
+        made_for = self.doc["world"]
+        if made_for != world.name:
+            raise StrategyFileError(f"{self.path} was made for another world ({made_for!r}), "
+                                    f"not for {world.name!r}")
+        now = model_parts(world)
+        changed = [PART_NAMES[part] for part in PART_NAMES
+                   if self.doc["model_parts"].get(part) != now[part]]
+        raise StrategyFileError(f"the world {made_for!r} changed since {self.path} was made "
+                                f"(its {_and(changed)} differ); solve it again")
 
 
-SCHEMA = {"format": str, "version": int, "world": str, "model_hash": str, "method": str,
-          "values": dict, "layout": dict, "regions": list, "start": str, "facts": list,
-          "stages": dict, "bdd": dict}
+SCHEMA = {"format": str, "version": int, "world": str, "model_hash": str, "model_parts": dict,
+          "method": str, "values": dict, "b_method": (str, type(None)), "layout": dict,
+          "regions": list, "start": str, "facts": list, "stages": dict, "bdd": dict,
+          "digest": str}
+ROOTS = ("moves", "reachable", "stop")
 
 
 def read(path: str | Path) -> StrategyFile:
-    """Read and check a strategy file: size, JSON, schema, version (not yet the world)."""
+    """Read and check a strategy file whole: size, JSON, version, schema, the content digest
+    and every cross-reference (not yet the world: ``StrategyFile.check_world``)."""
     path = Path(path)
     try:
         size = path.stat().st_size
@@ -155,9 +198,11 @@ def read(path: str | Path) -> StrategyFile:
                                 f"{getattr(error, 'strerror', None) or error}") from None
     try:
         doc = json.loads(text)
-    except json.JSONDecodeError as error:
-        raise StrategyFileError(f"{path} is not a strategy file: invalid JSON at line "
-                                f"{error.lineno} column {error.colno} (truncated or edited?)") from None
+    except (json.JSONDecodeError, RecursionError) as error:
+        where = (f" at line {error.lineno} column {error.colno}"
+                 if isinstance(error, json.JSONDecodeError) else "")
+        raise StrategyFileError(f"{path} is not a strategy file: invalid JSON{where} "
+                                "(truncated or edited?)") from None
     if not isinstance(doc, dict) or doc.get("format") != FORMAT:
         raise StrategyFileError(f"{path} is not a symreg strategy file")
     if doc.get("version") != VERSION:
@@ -165,9 +210,83 @@ def read(path: str | Path) -> StrategyFile:
                                 f"this symreg reads version {VERSION}")
     for key, kind in SCHEMA.items():
         if not isinstance(doc.get(key), kind):
-            raise StrategyFileError(f"{path} is damaged: field {key!r} is missing or not a "
-                                    f"{kind.__name__}")
+            raise StrategyFileError(f"{path} is damaged: field {key!r} is missing or has the "
+                                    "wrong type")
+    if doc["digest"] != content_digest(doc):
+        raise StrategyFileError(f"{path} was changed after symreg wrote it (its content does "
+                                "not match its digest); solve again to get a valid file")
+    problem = _inconsistency(doc)
+    if problem:
+        raise StrategyFileError(f"{path} is damaged: {problem}")
     return StrategyFile(doc, str(path))
+
+
+def _inconsistency(doc: dict) -> Optional[str]:
+    """What in a strategy file's content does not fit together, or None."""
+    def names(x) -> bool:
+        return isinstance(x, list) and all(isinstance(n, str) for n in x)
+
+    def index(x, n: int) -> bool:
+        return type(x) is int and 0 <= x < n
+
+    def fits(bits, n: int) -> bool:  # enough bits to number n things
+        return names(bits) and 2 ** len(bits) >= n
+
+    regions = doc["regions"]
+    if not regions or not all(isinstance(r, list) and len(r) == 2 and isinstance(r[0], str)
+                              and names(r[1]) for r in regions):
+        return "its regions are not a list of [name, labels]"
+    region_names = [name for name, _ in regions]
+    if len(set(region_names)) != len(region_names):
+        return "a region is listed twice"
+    if doc["start"] not in region_names:
+        return f"its start {doc['start']!r} is not one of its regions"
+    facts = doc["facts"]
+    if not all(isinstance(f, list) and len(f) == 4 and isinstance(f[0], str)
+               and f[1] in ("door", "pattern") and names(f[2]) and len(f[2]) >= 1
+               and names(f[3]) for f in facts):
+        return "its facts are not a list of [name, kind, values, revealed at]"
+    for name, _, _, where in facts:
+        if not set(where) <= set(region_names):
+            return f"fact {name!r} is revealed at a region the file does not list"
+    stages = doc["stages"]
+    step, initial, accepting = stages.get("step"), stages.get("initial"), stages.get("accepting")
+    n = len(step) if isinstance(step, list) else 0
+    if not (n and all(isinstance(row, list) and len(row) == len(regions)
+                      and all(index(q, n) for q in row) for row in step)
+            and index(initial, n) and isinstance(accepting, list)
+            and all(index(q, n) for q in accepting)):
+        return "its task stages (initial, accepting, step table) do not fit its regions"
+    layout = doc["layout"]
+    keys = ("x", "xp", "q", "qp", "known", "value", "order")
+    if not (set(layout) == set(keys) and all(names(layout[k]) for k in keys if k != "value")
+            and isinstance(layout["value"], list) and len(layout["value"]) == len(facts)
+            and len(layout["known"]) == len(facts)
+            and all(fits(bits, len(f[2])) for bits, f in zip(layout["value"], facts))
+            and fits(layout["x"], len(regions)) and len(layout["xp"]) == len(layout["x"])
+            and fits(layout["q"], n) and len(layout["qp"]) == len(layout["q"])):
+        return "its variable layout does not fit its regions, stages and facts"
+    variables = [v for k in keys[:5] for v in layout[k]] + [v for bits in layout["value"]
+                                                            for v in bits]
+    if sorted(layout["order"]) != sorted(variables) or len(set(variables)) != len(variables):
+        return "its variable order is not an order of its layout's variables"
+    nodes, roots = doc["bdd"].get("nodes"), doc["bdd"].get("roots")
+    if not isinstance(nodes, list) or not all(
+            isinstance(u, list) and len(u) == 3 and index(u[0], len(variables))
+            and index(u[1], i + 2) and index(u[2], i + 2) for i, u in enumerate(nodes)):
+        return "its BDD node table is malformed"
+    if not (isinstance(roots, dict) and sorted(roots) == list(ROOTS)
+            and all(index(r, len(nodes) + 2) for r in roots.values())):
+        return "its BDD roots are malformed"
+    values = doc["values"]
+    if not all(v is None or type(v) in (int, float) or v in ("inf", "-inf")
+               for v in values.values()):
+        return "its values are not numbers"
+    return None
+
+
+def _and(items: list[str]) -> str:
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
 
 
 class ControllerError(SymregError):
@@ -184,21 +303,15 @@ class Controller:
     def __init__(self, file: StrategyFile, backend: str = "cudd"):
         doc = file.doc
         self.file = file
-        try:
-            self.regions = [name for name, _ in doc["regions"]]
-            self.facts = [(name, kind, list(domain), set(where))
-                          for name, kind, domain, where in doc["facts"]]
-            self.layout = Layout.from_json(doc["layout"])
-            self.order = list(self.layout.order)
-            self.step_table = doc["stages"]["step"]
-            self.accepting = set(doc["stages"]["accepting"])
-            self.stage = doc["stages"]["initial"]
-            self.bdd = Backend(backend)
-            self.bdd.declare(self.order)
-            roots = from_nodes(self.bdd, doc["bdd"]["nodes"], doc["bdd"]["roots"], self.order)
-            self.moves = roots["moves"]
-        except (KeyError, TypeError, ValueError) as error:
-            raise StrategyFileError(f"{file.path} is damaged ({error})") from None
+        self.regions = [name for name, _ in doc["regions"]]
+        self.facts = [(name, kind, list(domain), set(where))
+                      for name, kind, domain, where in doc["facts"]]
+        self.layout = file.layout
+        self.step_table = doc["stages"]["step"]
+        self.accepting = set(doc["stages"]["accepting"])
+        self.stage = doc["stages"]["initial"]
+        self.bdd, roots = file.bdds(backend)
+        self.moves = roots["moves"]
         self.region: Optional[str] = None
         self.knowledge: list = [None] * len(self.facts)
         self.expected: Optional[str] = doc["start"]

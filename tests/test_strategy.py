@@ -16,7 +16,8 @@ from symreg.explicit import ExplicitEngine
 from symreg.export import export
 from symreg.parser import load, parse
 from symreg.printer import to_srg
-from symreg.strategy import Controller, ControllerError, dumps, execute, from_nodes, read, to_nodes
+from symreg.strategy import (Controller, ControllerError, content_digest, dumps, execute,
+                             from_nodes, read, to_nodes)
 from symreg.symbolic import SymbolicEngine
 from symreg.symbolic.backend import Backend
 from worlds import worlds
@@ -154,6 +155,102 @@ def test_a_file_for_another_world_is_refused(tmp_path, cli):
     _, _, path = saved(tmp_path, load(other))
     result = cli("simulate", MOTIVATING, "--env", "wall", "--strategy", path)
     assert result.code == 2 and "another world" in result.err
+
+
+def edited(path, change, digest: bool) -> None:
+    """Apply ``change`` to the file's JSON; with ``digest``, as a careful forger would."""
+    doc = json.loads(path.read_text())
+    change(doc)
+    if digest:
+        doc["digest"] = content_digest(doc)
+    path.write_text(json.dumps(doc))
+
+
+@pytest.mark.parametrize("command", ["simulate", "export"])
+@pytest.mark.parametrize("change", [
+    lambda d: d["regions"][0].__setitem__(0, "lobby"),          # a renamed region
+    lambda d: d["values"].__setitem__("regret", 0),             # a better-looking value
+])
+def test_hand_edits_are_one_sentence(tmp_path, cli, command, change):
+    _, _, path = saved(tmp_path, load(MOTIVATING))
+    edited(path, change, digest=False)
+    argv = (["simulate", MOTIVATING, "--env", "wall", "--strategy", path] if command == "simulate"
+            else ["export", path])
+    result = cli(*argv)
+    assert result.code == 2 and result.out == ""
+    assert result.err.count("\n") == 1 and "changed after symreg wrote it" in result.err
+
+
+@pytest.mark.parametrize("change, problem", [
+    (lambda d: d["regions"][0].__setitem__(0, "lobby"), "start"),
+    (lambda d: d["regions"].append(["r0", []]), "listed twice"),
+    (lambda d: d["facts"][0][3].append("moat"), "revealed at"),
+    (lambda d: d["stages"]["step"][0].pop(), "stages"),
+    (lambda d: d["stages"].__setitem__("initial", 99), "stages"),
+    (lambda d: d["layout"]["x"].pop(), "layout"),
+    (lambda d: d["layout"]["order"].pop(), "order"),
+    (lambda d: d["bdd"]["nodes"][0].__setitem__(1, 10 ** 6), "node table"),
+    (lambda d: d["bdd"]["roots"].pop("stop"), "roots"),
+    (lambda d: d["values"].__setitem__("regret", "two"), "values"),
+    (lambda d: d.__setitem__("facts", [["wall", "door", "closed", []]]), "facts"),
+])
+def test_files_are_checked_whole(tmp_path, change, problem):
+    """Content that does not fit together is refused even when its digest was recomputed."""
+    _, _, path = saved(tmp_path, load(MOTIVATING))
+    edited(path, change, digest=True)
+    with pytest.raises(StrategyFileError, match=f"is damaged: .*{problem}"):
+        read(path)
+
+
+@pytest.fixture(scope="module")
+def motivating_file(tmp_path_factory):
+    return saved(tmp_path_factory.mktemp("good"), load(MOTIVATING))[2]
+
+
+@settings(max_examples=200, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.randoms(use_true_random=False))
+def test_forged_files_never_crash(tmp_path, motivating_file, rng):
+    """Random edits with a recomputed digest: refused with a StrategyFileError, or read and
+    then used (export, controller) without any other exception."""
+    spec, good = load(MOTIVATING), motivating_file
+    path = tmp_path / "forged.json"
+
+    def mutate(doc):
+        node, key = doc, None
+        while isinstance(node, (dict, list)) and node:
+            key = rng.choice(sorted(node)) if isinstance(node, dict) else rng.randrange(len(node))
+            if rng.random() < 0.3 or not isinstance(node[key], (dict, list)) or not node[key]:
+                break
+            node = node[key]
+        node[key] = rng.choice([None, 0, 1, -1, 3, 10 ** 6, "r1", "x", [], {}, [0, 0, 0], 2.5])
+
+    path.write_text(good.read_text())
+    edited(path, mutate, digest=True)
+    try:
+        file = read(path)
+    except StrategyFileError:
+        return
+    export(file, "dot")
+    try:
+        execute(Controller(file), spec.world, spec.world.environment("wall").values)
+    except ControllerError:
+        pass
+
+
+def test_a_changed_world_says_what_changed(tmp_path, cli):
+    _, _, path = saved(tmp_path, load(MOTIVATING))
+    text = MOTIVATING.read_text()
+    changed = tmp_path / "motivating.srg"
+    changed.write_text(text.replace("door wall : r2 -> r5 cost 2", "door wall : r2 -> r5 cost 7"))
+    result = cli("simulate", changed, "--env", "wall", "--strategy", path)
+    assert result.code == 2
+    assert result.err == (f"the world 'motivating' changed since {path} was made (its edges "
+                          "differ); solve it again\n")
+    changed.write_text(text.replace('task "F target"', 'task "F target & F base"')
+                       .replace("region r1, r2", "region r1, r2, r9"))
+    result = cli("simulate", changed, "--env", "wall", "--strategy", path)
+    assert result.code == 2 and "(its regions and task differ)" in result.err
 
 
 def test_controller_refuses_contradictions(tmp_path):
