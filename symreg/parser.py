@@ -19,8 +19,9 @@ from lark import Token, Tree
 
 from .automaton import TaskAutomaton, TaskError, translate
 from .errors import SpecError
-from .model import CLOSED, OPEN, Door, Edge, Environment, Pattern, Region, World
+from .model import CLOSED, OPEN, Door, Edge, Environment, Pattern, Region, World, format_option
 
+MAX_DIGITS = 1000   # Python prints ints of up to 4300 digits: costs and their sums stay below
 TERMINAL_WORDS = {"NAME": "a name", "INT": "an integer", "NUMBER": "a number",
                   "STRING": 'a quoted formula ("...")', "_NL": "end of line", "$END": "end of file"}
 
@@ -74,14 +75,15 @@ def load(path: str | Path) -> Spec:
 
 
 def parse(text: str, path: str = "<string>", default_name: str = "world") -> Spec:
-    """Parse ``.srg`` text; ``path`` is only used in messages."""
-    return _Builder(text, path, default_name).build()
+    """Parse ``.srg`` text; ``path`` is only used in messages. A UTF-8 byte order mark is
+    skipped (editors hide it, so columns are counted without it)."""
+    return _Builder(text.removeprefix("\ufeff"), path, default_name).build()
 
 
 class _Builder:
     def __init__(self, text: str, path: str, default_name: str):
         self.text, self.path, self.default_name = text, path, default_name
-        self.lines = text.split("\n")
+        self.lines = [line.removesuffix("\r") for line in text.split("\n")]  # CRLF files too
 
     # ----- errors ----------------------------------------------------------------------------
     def error(self, message: str, line: int, column: int) -> SpecError:
@@ -92,7 +94,8 @@ class _Builder:
         return self.error(message, token.line, token.column)
 
     def undeclared(self, token: Token, what: str, declared) -> SpecError:
-        close = difflib.get_close_matches(str(token), list(declared), n=1)
+        # 0.5: one character off in a two-character name (`r6` for `r5`) is still a suggestion
+        close = difflib.get_close_matches(str(token), list(declared), n=1, cutoff=0.5)
         hint = f"; did you mean `{close[0]}`?" if close else ""
         return self.at(token, f"{what} `{token}` is not declared{hint}")
 
@@ -105,7 +108,8 @@ class _Builder:
         if isinstance(error, lark.UnexpectedCharacters):
             char = self.text[error.pos_in_stream]
             shown = repr(char) if not char.isprintable() else f"`{char}`"
-            return self.error(f"unexpected character {shown}", error.line, error.column)
+            hint = "; names are ASCII letters, digits and `_`" if not char.isascii() else ""
+            return self.error(f"unexpected character {shown}{hint}", error.line, error.column)
         if isinstance(error, lark.UnexpectedToken):
             token = error.token
             expected = sorted({self.word(t) for t in error.expected if t not in ("COMMENT", "WS")})
@@ -195,8 +199,17 @@ class _Builder:
         text = str(token)
         if not text.lstrip("+").isdigit():
             kind = "negative" if text.startswith("-") else "not an integer"
-            raise self.at(token, f"cost `{text}` is {kind}; costs are non-negative integers")
-        return int(text)
+            raise self.at(token, f"cost `{_short(text)}` is {kind}; costs are non-negative "
+                                 "integers")
+        return self.integer(token, "cost")
+
+    def integer(self, token: Token, what: str) -> int:
+        """Digits as an int; so many that sums of them could not be printed is an error."""
+        digits = str(token).lstrip("+")
+        if len(digits) > MAX_DIGITS:
+            raise self.at(token, f"{what} `{_short(digits)}` has {len(digits)} digits; "
+                                 f"at most {MAX_DIGITS} are allowed")
+        return int(digits)
 
     def passages(self, by_kind, regions) -> tuple[dict[tuple[str, str], Edge], list]:
         """All edges in file order (door edges included), keyed by (source, target)."""
@@ -270,6 +283,9 @@ class _Builder:
             options = []
             for tree in stmt.children[3::2]:
                 option = self.option(tree, regions)
+                if option in options:
+                    raise self.at(tree.children[0], f"the successor set {format_option(option)} "
+                                                    f"of `{region}` is given twice")
                 for t in (tree.children[1].children[::2] if tree.children[1] else []):
                     if (region, str(t)) not in edges:
                         raise self.at(t, f"the pattern names `{t}`, but there is no edge "
@@ -333,7 +349,7 @@ class _Builder:
             raise self.at(token, f"`{token}` is a door; give it as `open` or `closed`")
         options = next(p.options for p in world.patterns if p.region == fact.name)
         if a.data == "pattern_index":
-            index = int(a.children[2])
+            index = self.integer(a.children[2], "pattern index")
             if not 1 <= index <= len(options):
                 raise self.at(a.children[2], f"`{token}` has {len(options)} successor sets; "
                                              f"pattern {index} does not exist")
@@ -344,6 +360,10 @@ class _Builder:
             raise self.at(brace, f"{{{', '.join(sorted(option))}}} is not one of "
                                  f"`{token}`'s successor sets")
         return options.index(option)
+
+
+def _short(text: str) -> str:
+    return text if len(text) <= 24 else text[:20] + "..."
 
 
 def _and(items: list[str]) -> str:

@@ -380,3 +380,45 @@ def test_environment_door_given_as_pattern(expect_error):
 def test_environment_fact_twice(expect_error):
     expect_error(ENV_WORLD + "environment x { d open, d closed, e open, b = 1 }\n", 9, 25, "d",
                  "`d` is given twice", "environment `x`")
+
+
+@pytest.mark.parametrize("where", ["cost", "pattern index"])
+def test_integers_too_long_to_print(srg_file, cli, where):
+    """Python refuses to turn more than 4300 digits into an int: a located error instead."""
+    digits = "9" * 5000
+    cost, index = (digits, "1") if where == "cost" else ("1", digits)
+    text = (f"region a\nregion b : t\nstart a\nedge a -> b cost {cost}\nsuccessors a : {{b}}\n"
+            f"task \"F t\"\nenvironment e {{ a = {index} }}\n")
+    with pytest.raises(SpecError) as info:
+        parse(text, "spec.srg")
+    assert (info.value.line, info.value.message) == (
+        4 if where == "cost" else 7, f"{where} `{'9' * 20}...` has 5000 digits; at most 1000 "
+                                     "are allowed")
+    run = cli("check", srg_file(text))
+    assert run.code == 2 and "Traceback" not in run.err and "5000 digits" in run.err
+
+
+def test_short_names_one_character_off_get_a_suggestion(expect_error):
+    expect_error("region r0, r1, r2, r3, r4, r5\nstart r6\n", 2, 7, "r6",
+                 "region `r6` is not declared; did you mean `r5`?")
+
+
+def test_non_ascii_names_say_what_names_are(expect_error):
+    expect_error("region café\n", 1, 11, "é",
+                 "unexpected character `é`; names are ASCII letters, digits and `_`")
+
+
+def test_duplicate_successor_sets(expect_error):
+    expect_error("region a, b, c\nstart a\nedge a -> b cost 1\nedge a -> c cost 1\n"
+                 "successors a : {b, c} | {c, b}\ntask \"F a\"\n", 5, 25, "{c, b}",
+                 "the successor set {b, c} of `a` is given twice")
+
+
+def test_byte_order_mark_and_crlf(srg_file, cli):
+    """A UTF-8 BOM is skipped; CRLF lines are echoed without their carriage return."""
+    good = "region a\r\nregion b : t\r\nstart a\r\nedge a -> b cost 1\r\ntask \"F t\"\r\n"
+    run = cli("check", srg_file(b"\xef\xbb\xbf" + good.encode()))
+    assert run.code == 0, run.err
+    run = cli("check", srg_file(b"\xef\xbb\xbf" + good.replace("-> b", "-> c").encode()))
+    assert run.code == 2
+    assert run.err.split("\n")[1:] == ["    edge a -> c cost 1", "              ^", ""]
