@@ -21,7 +21,7 @@ from .progress import Progress
 from .strategy import read as read_strategy
 from .symbolic.backend import bdd_limit
 from .strategy import save
-from .report import format_comparison, format_run, format_solution
+from .report import format_comparison, format_run, format_solution, format_summary
 from .solve import ENGINES, METHODS, compare, make_engine, simulate, simulate_strategy_file
 
 EXIT_OK, EXIT_UNWINNABLE, EXIT_ERROR = 0, 1, 2
@@ -110,16 +110,23 @@ def _load(path: str):
 
 
 def _check(args) -> int:
-    results = [_load(path).summary() for path in args.specs]
+    """Every file is checked and reported: its summary, or its error on stderr."""
+    results, failed = [], False
+    for path in args.specs:
+        try:
+            results.append({"spec": path, **_load(path).summary()})
+        except SymregError as error:
+            if len(args.specs) == 1:
+                raise
+            print(error, file=sys.stderr)
+            results.append({"spec": path, "error": str(error)})
+            failed = True
+            continue
+        if not args.json:
+            print(format_summary(results[-1]))
     if args.json:
         print(json.dumps(results[0] if len(results) == 1 else results, indent=2))
-        return EXIT_OK
-    for path, s in zip(args.specs, results):
-        print(f"{path}: world {s['world']}: {s['regions']} regions, {s['edges']} edges, "
-              f"{s['doors']} doors, {s['patterns']} patterns; task {s['task']!r} "
-              f"({s['task_class']}, {s['dfa_states']} DFA states); {s['knowledge_bits']} knowledge "
-              f"bits, {s['environments']} possible environments")
-    return EXIT_OK
+    return EXIT_ERROR if failed else EXIT_OK
 
 
 def _dfa(args) -> int:

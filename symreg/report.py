@@ -46,5 +46,19 @@ def format_comparison(rows) -> str:
     return "\n".join(lines)
 
 
+def plural(n: int, noun: str, many: str | None = None) -> str:
+    """"1 door", "2 doors" (``many`` where adding an s is wrong)."""
+    return f"{n} {noun if n == 1 else many or noun + 's'}"
+
+
+def format_summary(s: dict) -> str:
+    """One line of ``symreg check``."""
+    return (f"{s['spec']}: world {s['world']}: {plural(s['regions'], 'region')}, "
+            f"{plural(s['edges'], 'edge')}, {plural(s['doors'], 'door')}, "
+            f"{plural(s['patterns'], 'pattern')}; task {s['task']!r} ({s['task_class']}, "
+            f"{plural(s['dfa_states'], 'DFA state')}); {plural(s['knowledge_bits'], 'knowledge bit')}, "
+            f"{plural(s['environments'], 'possible environment')}")
+
+
 def _cell(x) -> str:
     return "-" if x is None else str(x)

@@ -137,3 +137,12 @@ def test_summary_medians_and_versus_table(tmp_path):
     assert {s["engine"]: s for s in summarize(merged)}["explicit"]["median_seconds"] == 30.0
     with pytest.raises(SymregError, match="cannot read"):
         read_csv([tmp_path / "missing.csv"])
+
+
+def test_run_lines_read_as_english():
+    from symreg.bench import describe
+    row = {"family": "city", "size": 2, "doors": 1, "seed": 0, "engine": "symbolic",
+           "backend": "cudd", "method": "exact", "status": "ok", "seconds": 0.5,
+           "peak_rss_mb": 80, "phase_encode": 0.1}
+    assert describe(dict(row, regret=2, b_method="fact3")).endswith("80 MiB, regret 2, B by fact3")
+    assert describe(dict(row, regret=None, b_method=None)).endswith("80 MiB, no strategy")

@@ -7,6 +7,8 @@ and the command line (``symreg check`` exits 2 with ``path:line:col: error: ...`
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
 from symreg import parser
@@ -422,3 +424,20 @@ def test_byte_order_mark_and_crlf(srg_file, cli):
     run = cli("check", srg_file(b"\xef\xbb\xbf" + good.replace("-> b", "-> c").encode()))
     assert run.code == 2
     assert run.err.split("\n")[1:] == ["    edge a -> c cost 1", "              ^", ""]
+
+
+def test_check_reports_every_file(srg_file, cli):
+    good = srg_file("region a\nregion b : t\nstart a\ndoor d : a -> b cost 1\ntask \"F t\"\n",
+                    "good.srg")
+    bad = srg_file("region a\nstart b\ntask \"F a\"\n", "bad.srg")
+    run = cli("check", good, bad, good)
+    assert run.code == 2
+    assert run.out.splitlines() == [f"{good}: world good: 2 regions, 1 edge, 1 door, 0 patterns; "
+                                    "task 'F t' (guarantee, 2 DFA states); 2 knowledge bits, "
+                                    "2 possible environments"] * 2
+    assert run.err.startswith(f"{bad}:2:7: error: region `b` is not declared")
+    run = cli("check", "--json", good, bad)
+    assert run.code == 2
+    assert [(r["spec"], "error" in r) for r in json.loads(run.out)] == [(str(good), False),
+                                                                       (str(bad), True)]
+    assert cli("check", good, good).code == 0
