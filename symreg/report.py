@@ -15,13 +15,25 @@ def format_solution(s: Solution) -> str:
     if ev.winning:
         lines.append(f"  worst-case cost {ev.worst_case_cost}, best-case cost {ev.best_case_cost}")
         w = ev.witness
-        where = ", ".join(f"{k} {v}" for k, v in w.environment.items()) or "the only world"
-        lines.append(f"  regret attained where {where}: path {' '.join(w.path)} costs {w.cost}, "
+        lines.append(f"  regret attained {_where(w)}: path {' '.join(w.path)} costs {w.cost}, "
                      f"the best response {w.best_response_cost}")
     if s.claimed_regret is not None:
         lines.append(f"  Algorithm 1 claims regret {json_number(s.claimed_regret)} (eq. 19)")
     lines.append(f"  {s.seconds:.3f} s")
     return "\n".join(lines)
+
+
+def _where(w) -> str:
+    """The facts the witness play sees, and how many others there are: they do not change the
+    play (Fact 1), and the best response is computed with them at their best for it."""
+    seen = ", ".join(f"{name} {value}" for name, value in w.revealed.items())
+    other = "other " if seen else ""
+    unseen = [plural(n, other + noun) for n, noun in ((w.unseen_doors, "door"),
+                                                      (w.unseen_patterns, "successor pattern")) if n]
+    if not unseen:
+        return f"where {seen}" if seen else "in the only world"
+    others = f"{' and '.join(unseen)} the play does not see, taken at their best"
+    return f"where {seen} ({others})" if seen else f"with {others}"
 
 
 def format_run(r: Run) -> str:

@@ -16,12 +16,29 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class Witness:
-    """A world in which the strategy's regret is attained."""
+    """A world in which the strategy's regret is attained: ``environment`` is a whole world
+    (the best response is computed in it); the play sees only the facts ``seen``, the others
+    do not change it (Fact 1), so reports list those and count the rest."""
 
     environment: dict[str, str]
     path: tuple[str, ...]
     cost: int
     best_response_cost: int
+    seen: tuple[str, ...] = ()
+    unseen_doors: int = 0
+    unseen_patterns: int = 0
+
+    @classmethod
+    def of(cls, world, values: tuple[int, ...], path, cost: int, best: int) -> "Witness":
+        visited = set(path)
+        seen = [f for f in world.facts if f.revealed_at & visited]
+        unseen = [f.kind for f in world.facts if f not in seen]
+        return cls(world.describe(values), tuple(path), cost, best, tuple(f.name for f in seen),
+                   unseen.count("door"), unseen.count("pattern"))
+
+    @property
+    def revealed(self) -> dict[str, str]:
+        return {name: self.environment[name] for name in self.seen}
 
 
 @dataclass(frozen=True)
@@ -86,7 +103,9 @@ class Solution:
         out["witness"] = None
         if ev and ev.witness:
             w = ev.witness
-            out["witness"] = {"environment": w.environment, "path": list(w.path), "cost": w.cost,
+            out["witness"] = {"environment": w.environment, "revealed": w.revealed,
+                              "unseen": {"doors": w.unseen_doors, "patterns": w.unseen_patterns},
+                              "path": list(w.path), "cost": w.cost,
                               "best_response_cost": w.best_response_cost}
         if ev and ev.failure:
             out["failure"] = ev.failure

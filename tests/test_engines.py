@@ -115,6 +115,8 @@ def check_agree(spec) -> None:
             if got.evaluation.winning:
                 w = got.evaluation.witness
                 assert w.cost - w.best_response_cost == got.evaluation.regret
+                assert set(w.seen) == {f.name for f in spec.world.facts
+                                       if f.revealed_at & set(w.path)}
             # every named environment: the same run, the same best response
             for env in spec.world.environments:
                 assert (engine.run(got.strategy, env.values, env.name)

@@ -83,6 +83,13 @@ def check_against_bruteforce(world: World) -> list[str]:
         assert (play.path, play.cost) == (w.path, w.cost)
         assert w.best_response_cost == opt[brute.index[t]]
         assert w.cost - w.best_response_cost == ev.regret
+        # it lists the facts its play sees; the others do not change the play (Fact 1)
+        seen = {f.name for f in world.facts if f.revealed_at & set(w.path)}
+        assert set(w.seen) == seen and w.revealed == {n: w.environment[n] for n in seen}
+        assert w.unseen_doors + w.unseen_patterns == len(world.facts) - len(seen)
+        for other in brute.environments:
+            if all(other[i] == t[i] for i, f in enumerate(world.facts) if f.name in seen):
+                assert brute.play(s.strategy.choose, other).path == w.path
         # runs in every world: the same paths and costs, and the right cost in hindsight
         for t, p in zip(brute.environments, verdict.plays):
             run = engine.run(s.strategy, t)

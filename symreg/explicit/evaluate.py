@@ -87,7 +87,7 @@ def evaluate(arena: Arena, best: BestResponse, choose: Choose) -> Evaluation:
     env = complete(world, top[4], ku)
     return Evaluation(True, int(top[0]), int(max(r[1] for r in results)),
                       int(min(r[2] for r in results)),
-                      Witness(world.describe(env), top[3], int(cost), int(b)))
+                      Witness.of(world, env, top[3], int(cost), int(b)))
 
 
 def complete(world, k: Knowledge, ku: Optional[Knowledge]) -> tuple[int, ...]:

@@ -55,7 +55,7 @@ def _witness(engine, strategy, regret: Layers) -> Witness:
         path.append(target)
         cost += edge.cost
     b = engine.best.value_of(engine.enc.knowledge(v[2]))
-    return Witness(world.describe(_completion(engine, v[2])), tuple(path), cost, b)
+    return Witness.of(world, _completion(engine, v[2]), path, cost, b)
 
 
 def _completion(engine, k: Knowledge) -> tuple[int, ...]:
