@@ -21,6 +21,13 @@ CLASS_NAMES = {"B": "guarantee", "G": "guarantee", "S": "safety", "O": "obligati
                "R": "recurrence", "P": "persistence", "T": "reactivity"}
 
 
+WHY_NOT = {"S": "a finite path can break it but never fulfil it",
+           "O": "a finite path can fulfil its guarantee part but never its safety part, "
+                "which constrains the whole infinite future",
+           "R": "no finite path can satisfy it", "P": "no finite path can satisfy it",
+           "T": "no finite path can satisfy it"}
+
+
 class TaskError(SymregError):
     """A task formula that does not parse or is not a co-safety property; ``offset`` is 0-based."""
 
@@ -103,8 +110,11 @@ def translate(text: str) -> TaskAutomaton:
     if cls not in ACCEPTED_CLASSES:
         name = CLASS_NAMES[cls]
         article = "an" if name[0] in "aeiou" else "a"
+        rewrite = _until_done(f)
+        hint = (f"; to keep `{rewrite[0]}` only until the task is done, write `{rewrite[1]}`"
+                if rewrite else "")
         raise TaskError(f"`{text}` is {article} {name} property, not a co-safety (guarantee) "
-                        "property, so no finite path can satisfy it")
+                        f"property: {WHY_NOT[cls]}{hint}")
     aut = spot.translate(f, "deterministic", "complete")
     if not (aut.is_deterministic() and spot.is_complete(aut) and spot.is_terminal_automaton(aut)):
         raise TaskError(f"Spot did not give a deterministic complete terminal automaton for `{text}`")
@@ -118,6 +128,47 @@ def translate(text: str) -> TaskAutomaton:
     initial = len(order) - 1 if init in final else order.index(init)
     return TaskAutomaton(str(f), tuple(ap.ap_name() for ap in aut.ap()), initial, accepting,
                          aut.to_str("hoa"), tuple(order), aut)
+
+
+def _until_done(f: spot.formula) -> tuple[str, str] | None:
+    """For ``psi & G g`` (g propositional, psi co-safe): (g, a co-safe formula that holds
+    exactly when a prefix fulfils psi with g true at each of its positions), else None."""
+    if f.kind() != spot.op_And:
+        return None
+    always = [c[0] for c in f if c.kind() == spot.op_G and c[0].is_boolean()]
+    rest = [c for c in f if not (c.kind() == spot.op_G and c[0].is_boolean())]
+    if not always or not rest:
+        return None
+    g = spot.formula.And(always)
+    rewritten = _guarded(spot.formula.And(rest), g)
+    if rewritten is None or spot.mp_class(rewritten) not in ACCEPTED_CLASSES:
+        return None
+    return str(g), str(rewritten)
+
+
+def _guarded(f: spot.formula, g: spot.formula) -> spot.formula | None:
+    """T(f) for the positive co-safe fragment: g holds up to where f is fulfilled."""
+    F = spot.formula
+    if f.is_boolean():
+        return F.And([f, g])
+    kind = f.kind()
+    parts = [_guarded(c, g) for c in f] if kind in (spot.op_And, spot.op_Or) else []
+    if None in parts:
+        return None
+    if kind == spot.op_And:
+        return F.And(parts)
+    if kind == spot.op_Or:
+        return F.Or(parts)
+    if kind == spot.op_X:
+        inner = _guarded(f[0], g)
+        return None if inner is None else F.And([g, F.X(inner)])
+    if kind == spot.op_F:
+        inner = _guarded(f[0], g)
+        return None if inner is None else F.U(g, inner)
+    if kind == spot.op_U and f[0].is_boolean():
+        inner = _guarded(f[1], g)
+        return None if inner is None else F.U(F.And([f[0], g]), inner)
+    return None
 
 
 def _reachable(aut) -> list[int]:

@@ -148,3 +148,38 @@ def test_dfa_command_prints_hoa(srg_file, cli):
     assert run.code == 0 and run.err == ""
     assert run.out.startswith("HOA: v1")
     assert 'AP: 1 "target"' in run.out and "--BODY--" in run.out and "--END--" in run.out
+
+
+def test_obligation_messages_name_the_class_and_suggest_a_rewrite():
+    with pytest.raises(TaskError) as info:
+        translate("F (printer & F kitchen) & G !server")
+    message = info.value.message
+    assert "is an obligation property" in message and "no finite path" not in message
+    assert message.endswith("to keep `!server` only until the task is done, write "
+                            "`!server U (printer & !server & (!server U (kitchen & !server)))`")
+    with pytest.raises(TaskError) as info:
+        translate("G !fire")
+    assert "a finite path can break it but never fulfil it" in info.value.message
+    assert "write" not in info.value.message
+
+
+@pytest.mark.parametrize("task, psi, g", [
+    ("F (a & F b) & G !c", "F (a & F b)", lambda l: "c" not in l),
+    ("(a U b) & X c & G !a", "(a U b) & X c", lambda l: "a" not in l),
+    ("(F a | X X b) & G !c & G !b", "F a | X X b", lambda l: not l & {"b", "c"}),
+])
+def test_suggested_rewrite_means_psi_with_g_until_done(task, psi, g):
+    """On every trace of up to 4 letters: the rewrite is fulfilled exactly when some prefix
+    fulfils psi with g true at each of its positions."""
+    import itertools
+    import re
+    with pytest.raises(TaskError) as info:
+        translate(task)
+    rewrite = translate(re.search(r"write `(.*)`$", info.value.message).group(1))
+    goal = translate(psi)
+    letters = [frozenset(s) for n in range(4) for s in itertools.combinations("abc", n)]
+    for length in range(1, 5):
+        for trace in itertools.product(letters, repeat=length):
+            expected = any(goal.run(trace[:n]) in goal.accepting and all(map(g, trace[:n]))
+                           for n in range(1, length + 1))
+            assert (rewrite.run(trace) in rewrite.accepting) == expected, trace
