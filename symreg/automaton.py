@@ -55,7 +55,7 @@ class TaskAutomaton:
     aps: tuple[str, ...]
     initial: int
     accepting: frozenset[int]
-    hoa: str = field(repr=False)
+    hoa: str = field(repr=False)           # in our state numbering (``_renumbered``)
     _spot_state: tuple[int, ...] = field(repr=False)   # our state -> a Spot state it stands for
     _aut: object = field(repr=False, compare=False)
     _cache: dict = field(default_factory=dict, repr=False, compare=False)
@@ -126,8 +126,30 @@ def translate(text: str) -> TaskAutomaton:
         order.append(min(final))
     init = aut.get_init_state_number()
     initial = len(order) - 1 if init in final else order.index(init)
+    hoa = _renumbered(aut, order, final, initial).to_str("hoa")
     return TaskAutomaton(str(f), tuple(ap.ap_name() for ap in aut.ap()), initial, accepting,
-                         aut.to_str("hoa"), tuple(order), aut)
+                         hoa, tuple(order), aut)
+
+
+def _renumbered(aut, order: list[int], final: set[int], initial: int):
+    """Spot's automaton in our numbering (state q is ``order[q]``, the final states merged
+    into the last), named q0, q1, ...: what `symreg dfa` prints is what exports label."""
+    ours = {s: q for q, s in enumerate(order)}
+    ours.update({s: len(order) - 1 for s in final})
+    out = spot.make_twa_graph(aut.get_dict())
+    out.copy_ap_of(aut)
+    out.set_buchi()
+    out.new_states(len(order))
+    out.set_init_state(initial)
+    for q, s in enumerate(order):
+        if s in final:
+            out.new_edge(q, q, buddy.bddtrue, [0])
+        else:
+            for e in aut.out(s):
+                out.new_edge(q, ours[e.dst], e.cond)
+    out.merge_edges()
+    out.set_state_names([f"q{q}" for q in range(len(order))])
+    return out
 
 
 def _until_done(f: spot.formula) -> tuple[str, str] | None:

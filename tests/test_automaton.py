@@ -11,6 +11,9 @@ from itertools import product
 
 import pytest
 
+import spot
+from spot import buddy
+
 from symreg.automaton import TaskError, translate
 
 A, B, AB, NONE = frozenset("a"), frozenset("b"), frozenset("ab"), frozenset()
@@ -183,3 +186,25 @@ def test_suggested_rewrite_means_psi_with_g_until_done(task, psi, g):
             expected = any(goal.run(trace[:n]) in goal.accepting and all(map(g, trace[:n]))
                            for n in range(1, length + 1))
             assert (rewrite.run(trace) in rewrite.accepting) == expected, trace
+
+
+@pytest.mark.parametrize("formula", ["F (a & F b)", "(!a U b) & F c", "F a & F b & F c", "true",
+                                     "a", "X X a | F (b & X c)"])
+def test_printed_hoa_uses_the_strategy_numbering(formula):
+    """`symreg dfa` and the exports' task stages qN are one numbering: state N of the HOA
+    steps like stage N of the automaton the strategies use, on every letter."""
+    import itertools
+    aut = translate(formula)
+    hoa = spot.automaton(aut.hoa + "\n")
+    assert hoa.num_states() == aut.num_states and hoa.get_init_state_number() == aut.initial
+    d = hoa.get_dict()
+    for q in range(aut.num_states):
+        assert hoa.state_is_accepting(q) == (q in aut.accepting)
+        for n in range(len(aut.aps) + 1):
+            for letter in itertools.combinations(aut.aps, n):
+                minterm = buddy.bddtrue
+                for ap in hoa.ap():
+                    v = d.varnum(ap)
+                    minterm &= buddy.bdd_ithvar(v) if ap.ap_name() in letter else buddy.bdd_nithvar(v)
+                (dst,) = [e.dst for e in hoa.out(q) if (e.cond & minterm) != buddy.bddfalse]
+                assert dst == aut.step(q, frozenset(letter)), (q, letter)
