@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import signal
 import sys
 from contextlib import contextmanager
@@ -22,7 +23,8 @@ from .strategy import read as read_strategy
 from .symbolic.backend import bdd_limit
 from .strategy import save
 from .report import format_comparison, format_run, format_solution, format_summary
-from .solve import ENGINES, METHODS, compare, make_engine, simulate, simulate_strategy_file
+from .solve import (ENGINES, METHODS, assigned_environment, compare, make_engine, simulate,
+                    simulate_strategy_file)
 
 EXIT_OK, EXIT_UNWINNABLE, EXIT_ERROR = 0, 1, 2
 
@@ -181,12 +183,13 @@ def _solve(args) -> int:
 
 def _simulate(args) -> int:
     spec = _load(args.spec)
+    env = _environment(args, spec)
     if args.strategy:
-        run = simulate_strategy_file(spec, args.env, args.strategy, _engine(args, spec),
+        run = simulate_strategy_file(spec, env, args.strategy, _engine(args, spec),
                                      args.backend)
         solution = None
     else:
-        solution, run = simulate(spec, args.env, args.method, _engine(args, spec))
+        solution, run = simulate(spec, env, args.method, _engine(args, spec))
     if run is None:
         print(format_solution(solution), file=sys.stderr)
         return EXIT_UNWINNABLE
@@ -198,6 +201,28 @@ def _simulate(args) -> int:
     else:
         print(format_run(run))
     return EXIT_OK
+
+
+def _environment(args, spec):
+    """--env NAME (or witness), or --set D=V,... with --default: exactly one of them."""
+    if (args.env is None) == (args.set is None):
+        raise SymregError("give the environment by name (--env NAME, or --env witness) or door "
+                          "by door (--set DOOR=open|closed,...)"
+                          + (", not both" if args.env is not None else ""))
+    if args.env is not None:
+        if args.default:
+            raise SymregError("--default fills the doors --set does not give; it needs --set")
+        return args.env
+    assignments: dict[str, str] = {}
+    for text in args.set:
+        for item in re.findall(r"(?:\{[^}]*\}|[^,{])+", text):
+            name, equal, value = item.partition("=")
+            if not equal or not name.strip() or not value.strip():
+                raise SymregError(f"--set takes NAME=VALUE items separated by commas, not {item!r}")
+            if name.strip() in assignments:
+                raise SymregError(f"--set gives {name.strip()!r} twice")
+            assignments[name.strip()] = value
+    return assigned_environment(spec, assignments, args.default)
 
 
 def _compare(args) -> int:
@@ -317,7 +342,14 @@ def _arguments() -> argparse.ArgumentParser:
 
     p = sub.add_parser("simulate", help="run the strategy in one named environment")
     _input(p, "spec", metavar="SPEC")
-    p.add_argument("--env", required=True, metavar="NAME", help="a named environment of the spec")
+    p.add_argument("--env", metavar="NAME",
+                   help="a named environment of the spec, or `witness`: the world where the "
+                        "strategy's regret is attained")
+    p.add_argument("--set", action="append", metavar="DOOR=open|closed,...",
+                   help="an ad-hoc environment: each door open or closed (a pattern region: "
+                        "its number or {set}); every fact must be given unless --default")
+    p.add_argument("--default", choices=("open", "closed"),
+                   help="with --set: the doors it does not give")
     _input(p, "--strategy", metavar="FILE",
                    help="execute this strategy file instead of solving")
     _output(p, "--plot", metavar="FILE", suffixes=(".png",),

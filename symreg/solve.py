@@ -5,6 +5,7 @@ The command line is a thin layer over these functions; a Python user calls them 
 
 from __future__ import annotations
 
+import difflib
 import random
 import time
 from dataclasses import dataclass
@@ -13,6 +14,7 @@ from typing import Iterable, Optional
 
 from .engine import METHODS, Engine, check_method
 from .errors import SymregError
+from .model import DOOR_VALUES, Environment, format_option
 from .parser import Spec
 from .progress import SILENT, Progress
 from .result import Run, Solution
@@ -53,11 +55,78 @@ def solve(spec: Spec, method: str = "exact", engine="auto", backend: str = "cudd
     return _engine(spec, engine, backend).solve(check_method(method))
 
 
+WITNESS = "witness"   # --env witness: the world where the strategy's regret is attained
+
+
 def environment_values(spec: Spec, name: str) -> tuple[int, ...]:
     try:
         return spec.world.environment(name).values
     except Exception as error:  # ModelError: unknown name
         raise SymregError(str(error)) from None
+
+
+def assigned_environment(spec: Spec, assignments: dict[str, str],
+                         default: Optional[str] = None) -> Environment:
+    """An ad-hoc environment: door -> "open"/"closed", pattern region -> its 1-based index or
+    its set ("{a, b}"); ``default`` ("open"/"closed") fills the doors not given, as an
+    environment's ``default`` does in a spec. Named by its assignments."""
+    world = spec.world
+    values: dict[int, int] = {}
+    if default is not None:
+        if default not in DOOR_VALUES:
+            raise SymregError(f"the default must be open or closed, not {default!r}")
+        values = {i: DOOR_VALUES.index(default) for i, f in enumerate(world.facts)
+                  if f.kind == "door"}
+    for name, text in assignments.items():
+        if name not in world.fact_index:
+            close = difflib.get_close_matches(name, list(world.fact_index), n=1, cutoff=0.5)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise SymregError(f"{name!r} is not a door or pattern region of {world.name!r}{hint}")
+        i = world.fact_index[name]
+        values[i] = _fact_value(world.facts[i], text.strip())
+    missing = [f.name for i, f in enumerate(world.facts) if i not in values]
+    if missing:
+        more = " or give --default open|closed" if default is None and any(
+            world.facts[world.fact_index[m]].kind == "door" for m in missing) else ""
+        raise SymregError(f"the environment leaves {', '.join(missing)} unset; set "
+                          f"{'it' if len(missing) == 1 else 'them'}{more}")
+    name = ",".join(f"{k}={v.strip()}" for k, v in assignments.items())
+    if default is not None:
+        name += f"{',' if name else ''}others {default}"
+    return Environment(name, tuple(values[i] for i in range(len(world.facts))))
+
+
+def _fact_value(fact, text: str) -> int:
+    if fact.kind == "door":
+        if text not in DOOR_VALUES:
+            raise SymregError(f"door {fact.name!r} is open or closed, not {text!r}")
+        return DOOR_VALUES.index(text)
+    if text.isdigit() and 1 <= int(text) <= len(fact.domain):
+        return int(text) - 1
+    option = format_option(frozenset(n.strip() for n in text.strip("{}").replace(",", " ").split()))
+    if text.startswith("{") and option in fact.domain:
+        return fact.domain.index(option)
+    raise SymregError(f"{fact.name!r} has the successor sets {' | '.join(fact.domain)}; give "
+                      f"one of them or its number (1 to {len(fact.domain)}), not {text!r}")
+
+
+def _actual(spec: Spec, env: "str | Environment", solution: Optional[Solution]) -> Environment:
+    """A named environment, an ad-hoc one, or (``witness``, unless the spec names one so)
+    the world where the solution's regret is attained."""
+    if isinstance(env, Environment):
+        return env
+    if env == WITNESS and WITNESS not in {e.name for e in spec.world.environments}:
+        if solution is None:
+            raise SymregError("--env witness needs the solver's strategy, not a strategy file: "
+                              "run it without --strategy")
+        witness = solution.evaluation.witness
+        if witness is None:
+            raise SymregError(f"the {solution.method} strategy does not guarantee the task, so "
+                              f"no world attains its regret: {solution.evaluation.failure}")
+        facts = spec.world.facts
+        return Environment(WITNESS, tuple(f.domain.index(witness.environment[f.name])
+                                          for f in facts))
+    return Environment(env, environment_values(spec, env))
 
 
 def sample_environments(spec: Spec, limit: int = 1000, seed: int = 0) -> list[tuple[int, ...]]:
@@ -111,22 +180,25 @@ def compare(spec: Spec, methods: Iterable[str] = METHODS, engine="auto",
     return rows
 
 
-def simulate(spec: Spec, env: str, method: str = "exact", engine="auto",
+def simulate(spec: Spec, env: "str | Environment", method: str = "exact", engine="auto",
              backend: str = "cudd") -> tuple[Solution, Optional[Run]]:
+    """Run the method's strategy in ``env``: a named environment, ``witness`` or an
+    ``Environment`` (e.g. from ``assigned_environment``)."""
     eng = _engine(spec, engine, backend)
     solution = eng.solve(method)
     if solution.strategy is None:
         return solution, None
-    return solution, eng.run(solution.strategy, environment_values(spec, env), env)
+    actual = _actual(spec, env, solution)
+    return solution, eng.run(solution.strategy, actual.values, actual.name)
 
 
-def simulate_strategy_file(spec: Spec, env: str, path: str, engine="auto",
+def simulate_strategy_file(spec: Spec, env: "str | Environment", path: str, engine="auto",
                            backend: str = "cudd") -> Run:
-    """Execute a saved strategy (not the solver) in a named environment."""
+    """Execute a saved strategy (not the solver) in a named or ad-hoc environment."""
     from .strategy import Controller, execute, read
     file = read(path)
     file.check_world(spec.world)
-    actual = environment_values(spec, env)
-    trail, done, cost = execute(Controller(file, backend), spec.world, actual)
-    best = _engine(spec, engine, backend).best_response_cost(actual)
-    return Run(env, tuple(trail), done, cost, best)
+    actual = _actual(spec, env, None)
+    trail, done, cost = execute(Controller(file, backend), spec.world, actual.values)
+    best = _engine(spec, engine, backend).best_response_cost(actual.values)
+    return Run(actual.name, tuple(trail), done, cost, best)

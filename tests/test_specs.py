@@ -108,3 +108,60 @@ def test_firefighting_narrative():
     assert "building3" not in p2
     assert p2.index("square2") < p2.index("park1") < p2.index("building2") < p2.index("square4")
     assert p1[-1] == p2[-1] == "square4"
+
+
+def spelled_out(world, env) -> str:
+    """A named environment as `--set` items (patterns by their set)."""
+    return ",".join(f"{f.name}={f.domain[v]}" for f, v in zip(world.facts, env.values))
+
+
+@pytest.mark.parametrize("path", SPECS, ids=lambda p: p.name)
+def test_set_equals_the_named_environment(cli, path):
+    world = load(path).world
+    for env in world.environments:
+        named = cli("simulate", path, "--env", env.name, "--json", "--quiet")
+        ad_hoc = cli("simulate", path, "--set", spelled_out(world, env), "--json", "--quiet")
+        assert named.code == ad_hoc.code == 0, ad_hoc.err
+        a, b = json.loads(named.out), json.loads(ad_hoc.out)
+        assert b.pop("environment") == spelled_out(world, env)
+        a.pop("environment")
+        assert a == b
+
+
+@pytest.mark.parametrize("path", SPECS, ids=lambda p: p.name)
+@pytest.mark.parametrize("method", ["exact", "worst-case"])
+def test_env_witness_replays_the_regret(cli, path, method):
+    solved = cli("solve", path, "--method", method, "--json", "--quiet")
+    run = cli("simulate", path, "--env", "witness", "--method", method, "--json", "--quiet")
+    assert solved.code == run.code == 0
+    witness, replay = json.loads(solved.out)["witness"], json.loads(run.out)
+    assert (replay["path"], replay["cost"], replay["best_response_cost"]) == (
+        witness["path"], witness["cost"], witness["best_response_cost"])
+    assert replay["regret"] == json.loads(solved.out)["regret"]
+
+
+def test_set_default_and_its_errors(cli, tmp_path):
+    from symreg.solve import assigned_environment
+    spec = load(FIREFIGHTING)
+    world = spec.world
+    env = assigned_environment(spec, {"door_b3_square2": "open"}, "closed")
+    assert env.values == tuple(OPEN if f.name == "door_b3_square2" else CLOSED
+                               for f in world.facts)
+    missing = cli("simulate", FIREFIGHTING, "--set", "door_b3_square2=open", "--quiet")
+    assert missing.code == 2 and missing.err.count("\n") == 1
+    assert "unset" in missing.err and "--default open|closed" in missing.err
+    for argv, words in ((["--set", "door_b3_squar2=open", "--default", "open"], "did you mean"),
+                        (["--set", "door_b3_square2=ajar", "--default", "open"], "not 'ajar'"),
+                        (["--set", "door_b3_square2"], "NAME=VALUE"),
+                        (["--env", "T1", "--set", "door_b3_square2=open"], "not both"),
+                        (["--env", "T1", "--default", "open"], "needs --set"),
+                        ([], "by name")):
+        result = cli("simulate", FIREFIGHTING, *argv, "--quiet")
+        assert result.code == 2 and words in result.err and result.err.count("\n") == 1, result
+    saved = tmp_path / "s.json"
+    assert cli("solve", FIREFIGHTING, "-o", saved, "--quiet").code == 0
+    from_file = cli("simulate", FIREFIGHTING, "--env", "witness", "--strategy", saved, "--quiet")
+    assert from_file.code == 2 and "without --strategy" in from_file.err
+    from_file = cli("simulate", FIREFIGHTING, "--set", "door_b3_square2=open", "--default",
+                    "closed", "--strategy", saved, "--quiet")
+    assert from_file.code == 0 and "door_b3_square2=open,others closed" in from_file.out
