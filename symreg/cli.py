@@ -27,6 +27,9 @@ from .solve import (ENGINES, METHODS, assigned_environment, compare, make_engine
                     simulate_strategy_file)
 
 EXIT_OK, EXIT_UNWINNABLE, EXIT_ERROR = 0, 1, 2
+DESCRIPTION = ("Minimum-regret strategies for a robot with a co-safe LTL task in a partly known "
+               "map: write the world in a .srg file, then check, solve, simulate, compare and "
+               "export. Exit codes: 0 done, 1 no strategy guarantees the task, 2 an error.")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -321,7 +324,7 @@ def _engine_options(p: argparse.ArgumentParser, method: bool = True) -> None:
 
 
 def _arguments() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="symreg", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="symreg", description=DESCRIPTION)
     parser.add_argument("--version", action="version", version=f"symreg {__version__}")
     sub = parser.add_subparsers(required=True, metavar="COMMAND")
 

@@ -203,3 +203,12 @@ def test_two_outputs_of_one_command_differ_and_plots_are_png(cli, tmp_path):
     result = cli("simulate", spec, "--env", "wall", "--plot", plot, "--quiet")
     assert result.code == 2 and "--plot writes .png files" in result.err
     assert not plot.exists()
+
+
+def test_top_level_help_speaks_to_users(cli, capsys):
+    with pytest.raises(SystemExit):
+        cli("--help")
+    text = capsys.readouterr().out
+    description = text.split("\n\n")[1]
+    assert description.startswith("Minimum-regret strategies for a robot")
+    assert "argument parsing" not in text and "library call" not in text
