@@ -18,7 +18,7 @@ from pathlib import Path
 
 from .errors import SymregError
 from .files import write_atomic
-from .strategy import StrategyFile
+from .strategy import StrategyFile, cube
 from .symbolic.encoding import Layout
 
 FORMATS = ("dot", "svg", "json", "dddmp")
@@ -33,12 +33,12 @@ class _Diagram:
         self.regions = [name for name, _ in doc["regions"]]
         L = self.layout
         stages = len(doc["stages"]["step"])
-        self.variables = [("region", [(r, _cube(self.bdd, L.x, i)) for i, r in enumerate(self.regions)]),
-                          ("task stage", [(f"q{q}", _cube(self.bdd, L.q, q)) for q in range(stages)])]
+        self.variables = [("region", [(r, cube(self.bdd, L.x, i)) for i, r in enumerate(self.regions)]),
+                          ("task stage", [(f"q{q}", cube(self.bdd, L.q, q)) for q in range(stages)])]
         for f, (name, _, domain, _) in enumerate(doc["facts"]):
             known = self.bdd.var(L.known[f])
-            values = [("unknown", ~known & _cube(self.bdd, L.value[f], 0))]
-            values += [(v, known & _cube(self.bdd, L.value[f], i)) for i, v in enumerate(domain)]
+            values = [("unknown", ~known & cube(self.bdd, L.value[f], 0))]
+            values += [(v, known & cube(self.bdd, L.value[f], i)) for i, v in enumerate(domain)]
             self.variables.append((name, values))
         self.nodes: list[tuple[str, list]] = []   # (label, [(edge label, child id)]) or leaves
         self.memo: dict = {}
@@ -98,13 +98,6 @@ class _Diagram:
         lines.append(f"  root [shape=point]; root -> n{root};")
         lines.append("}")
         return "\n".join(lines) + "\n"
-
-
-def _cube(bdd, bits, n: int):
-    u = bdd.true
-    for i, b in enumerate(bits):
-        u &= bdd.var(b) if (n >> i) & 1 else ~bdd.var(b)
-    return u
 
 
 def _support_of(layout: Layout, level: int) -> list[str]:

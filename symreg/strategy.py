@@ -100,6 +100,14 @@ def from_nodes(bdd, nodes: list, roots: dict, order: list[str]) -> dict:
     return {name: built[i] for name, i in roots.items()}
 
 
+def cube(bdd, bits, n: int):
+    """The assignment of ``bits`` that encodes the number ``n`` (bit i is 2**i)."""
+    u = bdd.true
+    for i, b in enumerate(bits):
+        u &= bdd.var(b) if (n >> i) & 1 else ~bdd.var(b)
+    return u
+
+
 # ----- writing ------------------------------------------------------------------------------
 def save(solution, engine, path: str | Path) -> None:
     """Write the solution's strategy (from either engine) as a strategy file."""
@@ -155,12 +163,21 @@ class StrategyFile:
         return Layout.from_json(self.doc["layout"])
 
     def bdds(self, backend: str = "cudd") -> tuple:
-        """(a fresh manager of ``backend`` in the layout's order, {"moves", "stop", "reachable"})."""
+        """(a fresh manager of ``backend`` in the layout's order, {"moves", "stop", "reachable"});
+        refused if a move leads to a region code the file does not list."""
         from .symbolic.backend import Backend
-        order = list(self.layout.order)
+        layout = self.layout
         bdd = Backend(backend)
-        bdd.declare(order)
-        return bdd, from_nodes(bdd, self.doc["bdd"]["nodes"], self.doc["bdd"]["roots"], order)
+        bdd.declare(layout.order)
+        roots = from_nodes(bdd, self.doc["bdd"]["nodes"], self.doc["bdd"]["roots"],
+                           list(layout.order))
+        listed = bdd.false
+        for i in range(len(self.doc["regions"])):
+            listed |= cube(bdd, layout.xp, i)
+        if roots["moves"] & ~listed != bdd.false:
+            raise StrategyFileError(f"{self.path} is damaged: a move leads to a region it does "
+                                    "not list")
+        return bdd, roots
 
     def check_world(self, world: World) -> None:
         if self.doc["model_hash"] == model_hash(world):

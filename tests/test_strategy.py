@@ -202,6 +202,15 @@ def test_files_are_checked_whole(tmp_path, change, problem):
         read(path)
 
 
+def test_moves_to_unlisted_regions_are_refused(tmp_path, cli):
+    """Six regions take three bits: a move to code 6 or 7 is damage, found when loading."""
+    _, _, path = saved(tmp_path, load(MOTIVATING))
+    edited(path, lambda d: d["bdd"]["roots"].__setitem__("moves", 1), digest=True)
+    for argv in (["export", path], ["simulate", MOTIVATING, "--env", "wall", "--strategy", path]):
+        result = cli(*argv)
+        assert result.code == 2 and "a move leads to a region it does not list" in result.err
+
+
 @pytest.fixture(scope="module")
 def motivating_file(tmp_path_factory):
     return saved(tmp_path_factory.mktemp("good"), load(MOTIVATING))[2]
