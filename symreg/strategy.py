@@ -194,7 +194,7 @@ class StrategyFile:
 
 
 SCHEMA = {"format": str, "version": int, "world": str, "model_hash": str, "model_parts": dict,
-          "method": str, "values": dict, "b_method": (str, type(None)), "layout": dict,
+          "method": str, "values": dict, "layout": dict,
           "regions": list, "start": str, "facts": list, "stages": dict, "bdd": dict,
           "digest": str}
 ROOTS = ("moves", "reachable", "stop")

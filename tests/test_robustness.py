@@ -105,7 +105,8 @@ def test_time_limit(srg_file, cli, tmp_path):
 def test_memory_limit(srg_file, cli, tmp_path):
     path = srg_file(to_srg(city(12, 30, seed=1)))
     output = tmp_path / "s.json"
-    result = cli("solve", path, "--quiet", "--max-memory", "2", "-o", output)
+    result = cli("solve", path, "--engine", "symbolic", "--quiet", "--max-memory", "2", "-o",
+                 output)
     assert result.code == 2 and "memory limit" in result.err and result.err.count("\n") == 1
     assert not output.exists()
 
@@ -114,7 +115,8 @@ def test_every_bdd_failure_under_a_memory_limit_is_the_limit(srg_file, cli, tmp_
     """Here CUDD fails inside a cofactor, which dd reports as RuntimeError, not ValueError."""
     path = srg_file(to_srg(city(24, 100, seed=1)))
     output = tmp_path / "s.json"
-    result = cli("solve", path, "--quiet", "--max-memory", "9", "-o", output)
+    result = cli("solve", path, "--engine", "symbolic", "--quiet", "--max-memory", "9", "-o",
+                 output)
     assert result.code == 2, result
     assert result.err == ("the BDD package reached its memory limit of 9 MiB; raise "
                           "--max-memory or try a smaller world\n")
