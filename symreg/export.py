@@ -33,8 +33,9 @@ class _Diagram:
         self.regions = [name for name, _ in doc["regions"]]
         L = self.layout
         stages = len(doc["stages"]["step"])
-        self.variables = [("region", [(r, cube(self.bdd, L.x, i)) for i, r in enumerate(self.regions)]),
-                          ("task stage", [(f"q{q}", cube(self.bdd, L.q, q)) for q in range(stages)])]
+        self.variables = [
+            ("region", [(r, cube(self.bdd, L.x, i)) for i, r in enumerate(self.regions)]),
+            ("task stage", [(f"q{q}", cube(self.bdd, L.q, q)) for q in range(stages)])]
         for f, (name, _, domain, _) in enumerate(doc["facts"]):
             known = self.bdd.var(L.known[f])
             values = [("unknown", ~known & cube(self.bdd, L.value[f], 0))]

@@ -28,8 +28,8 @@ def _where(w) -> str:
     play (Fact 1), and the best response is computed with them at their best for it."""
     seen = ", ".join(f"{name} {value}" for name, value in w.revealed.items())
     other = "other " if seen else ""
-    unseen = [plural(n, other + noun) for n, noun in ((w.unseen_doors, "door"),
-                                                      (w.unseen_patterns, "successor pattern")) if n]
+    counts = ((w.unseen_doors, "door"), (w.unseen_patterns, "successor pattern"))
+    unseen = [plural(n, other + noun) for n, noun in counts if n]
     if not unseen:
         return f"where {seen}" if seen else "in the only world"
     others = f"{' and '.join(unseen)} the play does not see, taken at their best"
@@ -68,7 +68,8 @@ def format_summary(s: dict) -> str:
     return (f"{s['spec']}: world {s['world']}: {plural(s['regions'], 'region')}, "
             f"{plural(s['edges'], 'edge')}, {plural(s['doors'], 'door')}, "
             f"{plural(s['patterns'], 'pattern')}; task {s['task']!r} ({s['task_class']}, "
-            f"{plural(s['dfa_states'], 'DFA state')}); {plural(s['knowledge_bits'], 'knowledge bit')}, "
+            f"{plural(s['dfa_states'], 'DFA state')}); "
+            f"{plural(s['knowledge_bits'], 'knowledge bit')}, "
             f"{plural(s['environments'], 'possible environment')}")
 
 

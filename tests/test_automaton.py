@@ -205,6 +205,7 @@ def test_printed_hoa_uses_the_strategy_numbering(formula):
                 minterm = buddy.bddtrue
                 for ap in hoa.ap():
                     v = d.varnum(ap)
-                    minterm &= buddy.bdd_ithvar(v) if ap.ap_name() in letter else buddy.bdd_nithvar(v)
+                    minterm &= (buddy.bdd_ithvar(v) if ap.ap_name() in letter
+                                else buddy.bdd_nithvar(v))
                 (dst,) = [e.dst for e in hoa.out(q) if (e.cond & minterm) != buddy.bddfalse]
                 assert dst == aut.step(q, frozenset(letter)), (q, letter)

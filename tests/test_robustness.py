@@ -156,7 +156,8 @@ def test_inputs_are_never_overwritten(srg_file, cli, tmp_path):
 def test_no_output_overwrites_an_input(srg_file, cli, tmp_path, link, command):
     """Every output option of every command goes through one check, also through links."""
     spec = srg_file("region a\nregion c\nregion b : t\nstart a\ndoor d : a -> b cost 1\n"
-                    "edge a -> c cost 2\nedge c -> b cost 3\ntask \"F t\"\nenvironment e { d open }\n")
+                    "edge a -> c cost 2\nedge c -> b cost 3\ntask \"F t\"\n"
+                    "environment e { d open }\n")
     strategy, csv = tmp_path / "s.json", tmp_path / "runs.csv"
     assert cli("solve", spec, "-o", strategy, "--quiet").code == 0
     csv.write_text("family,size\n")
