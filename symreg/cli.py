@@ -20,8 +20,8 @@ from .generate import FAMILIES
 from .parser import load
 from .progress import Progress
 from .strategy import read as read_strategy
-from .symbolic.backend import bdd_limit
 from .strategy import save
+from .symbolic.backend import bdd_limit
 from .report import format_comparison, format_run, format_solution, format_summary
 from .solve import (ENGINES, METHODS, assigned_environment, compare, make_engine, simulate,
                     simulate_strategy_file)
@@ -343,7 +343,8 @@ def _arguments() -> argparse.ArgumentParser:
     _engine_options(p)
     p.set_defaults(run=_solve)
 
-    p = sub.add_parser("simulate", help="run the strategy in one named environment")
+    p = sub.add_parser("simulate", help="run the strategy in one environment: a named one, the "
+                                        "witness of its regret, or one given door by door")
     _input(p, "spec", metavar="SPEC")
     p.add_argument("--env", metavar="NAME",
                    help="a named environment of the spec, or `witness`: the world where the "
@@ -353,8 +354,7 @@ def _arguments() -> argparse.ArgumentParser:
                         "its number or {set}); every fact must be given unless --default")
     p.add_argument("--default", choices=("open", "closed"),
                    help="with --set: the doors it does not give")
-    _input(p, "--strategy", metavar="FILE",
-                   help="execute this strategy file instead of solving")
+    _input(p, "--strategy", metavar="FILE", help="execute this strategy file instead of solving")
     _output(p, "--plot", metavar="FILE", suffixes=(".png",),
             help="draw the run over the map (PNG)")
     _engine_options(p)
@@ -415,7 +415,7 @@ def _arguments() -> argparse.ArgumentParser:
     _output(p, "--plot", metavar="PNG", suffixes=(".png",),
             help="plot median seconds against doors")
     _input(p, "--from-csv", nargs="+", metavar="CSV",
-                   help="do not run: read these CSV files (for the table and --plot)")
+           help="do not run: read these CSV files (for the table and --plot)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     p.set_defaults(run=_bench)
     return parser

@@ -165,7 +165,6 @@ class StrategyFile:
     def bdds(self, backend: str = "cudd") -> tuple:
         """(a fresh manager of ``backend`` in the layout's order, {"moves", "stop", "reachable"});
         refused if a move leads to a region code the file does not list."""
-        from .symbolic.backend import Backend
         layout = self.layout
         bdd = Backend(backend)
         bdd.declare(layout.order)
