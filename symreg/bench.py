@@ -253,10 +253,10 @@ def describe(row: dict) -> str:
             f"{row['method']}: {row['status']}")
     if row["status"] == "ok":
         phases = ", ".join(f"{k[6:]} {v:.2f}" for k, v in row.items() if k.startswith("phase_"))
-        regret = "no strategy" if row.get("regret") is None else f"regret {row['regret']}"
+        regret = "-" if row.get("regret") is None else row["regret"]   # as in the tables
         b_method = f", B by {row['b_method']}" if row.get("b_method") else ""
         return (f"{head} {row['seconds']:.2f} s ({phases}), {row['peak_rss_mb']} MiB, "
-                f"{regret}{b_method}")
+                f"regret {regret}{b_method}")
     return f"{head} ({row.get('error')})"
 
 

@@ -58,9 +58,9 @@ def format_comparison(rows) -> str:
     return "\n".join(lines)
 
 
-def plural(n: int, noun: str, many: str | None = None) -> str:
-    """"1 door", "2 doors" (``many`` where adding an s is wrong)."""
-    return f"{n} {noun if n == 1 else many or noun + 's'}"
+def plural(n: int, noun: str) -> str:
+    """"1 door", "2 doors"."""
+    return f"{n} {noun if n == 1 else noun + 's'}"
 
 
 def format_summary(s: dict) -> str:

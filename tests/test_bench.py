@@ -145,4 +145,4 @@ def test_run_lines_read_as_english():
            "backend": "cudd", "method": "exact", "status": "ok", "seconds": 0.5,
            "peak_rss_mb": 80, "phase_encode": 0.1}
     assert describe(dict(row, regret=2, b_method="fact3")).endswith("80 MiB, regret 2, B by fact3")
-    assert describe(dict(row, regret=None, b_method=None)).endswith("80 MiB, no strategy")
+    assert describe(dict(row, regret=None, b_method=None)).endswith("80 MiB, regret -")
