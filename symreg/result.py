@@ -24,9 +24,9 @@ class Witness:
     path: tuple[str, ...]
     cost: int
     best_response_cost: int
-    seen: tuple[str, ...] = ()
-    unseen_doors: int = 0
-    unseen_patterns: int = 0
+    seen: tuple[str, ...]
+    unseen_doors: int
+    unseen_patterns: int
 
     @classmethod
     def of(cls, world, values: tuple[int, ...], path, cost: int, best: int) -> "Witness":

@@ -62,6 +62,7 @@ def check_witness(engine, solution) -> None:
     run = engine.run(solution.strategy, actual)
     assert (run.path, run.cost, run.best_response_cost) == (w.path, w.cost, w.best_response_cost)
     assert w.cost - w.best_response_cost == solution.evaluation.regret
+    assert set(w.seen) == {f.name for f in world.facts if f.revealed_at & set(w.path)}
 
 
 @settings(max_examples=150, **SETTINGS)

@@ -76,8 +76,7 @@ def _witness(dist: Distances, value: dict, v: Key) -> Witness:
     _, known, opened = v
     env = tuple(OPEN if (opened >> f) & 1 or not (known >> f) & 1 else CLOSED
                 for f in range(len(world.facts)))
-    return Witness(world.describe(env), tuple(path), cost,
-                   int(dist.best(known & ~opened)))
+    return Witness.of(world, env, path, cost, int(dist.best(known & ~opened)))
 
 
 def _failure(text: str, dist: Distances, v: Key) -> Evaluation:
