@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import random
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -97,8 +99,12 @@ def test_huge_costs_are_exact(srg_file, cli):
 def test_time_limit(srg_file, cli, tmp_path):
     path = srg_file(to_srg(city(12, 30, seed=1)))
     output = tmp_path / "s.json"
-    result = cli("solve", path, "--quiet", "--timeout", "0.05", "-o", output)
-    assert result.code == 2 and "time limit" in result.err and result.err.count("\n") == 1
+    # in a process of its own: in this one, hypothesis's gc callbacks may swallow the alarm
+    result = subprocess.run([sys.executable, "-m", "symreg", "solve", str(path), "--engine",
+                             "symbolic", "--quiet", "--timeout", "0.05", "-o", str(output)],
+                            capture_output=True, text=True, cwd=Path(__file__).parent.parent)
+    assert result.returncode == 2 and "time limit" in result.stderr
+    assert result.stderr.count("\n") == 1
     assert not output.exists()
 
 
