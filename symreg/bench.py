@@ -1,4 +1,5 @@
-"""The scaling benchmark (``symreg bench``): generated worlds, one solve per subprocess.
+"""The scaling benchmark (``symreg bench``): generated worlds (and imported maps: family
+``movingai``, whose sizes name maps), one solve per subprocess.
 
 Each configuration (family x size x doors x seed x engine x backend x method; door counts that
 do not fit a size are skipped, the explicit engine runs once whatever the backends) is solved in
@@ -46,7 +47,7 @@ POLL_SECONDS = 0.05
 @dataclass
 class BenchConfig:
     family: str = "city"
-    sizes: list[int] = field(default_factory=lambda: [4])
+    sizes: list = field(default_factory=lambda: [4])    # ints; movingai: map names
     doors: list[int] = field(default_factory=lambda: [4])
     seeds: list[int] = field(default_factory=lambda: [0])
     engines: list[str] = field(default_factory=lambda: ["symbolic"])
@@ -309,7 +310,7 @@ def read_csv(paths: Iterable[str | Path]) -> list[dict]:
                 if v == "" or v is None:
                     row[k] = None
                 elif k in INTS:
-                    row[k] = int(v)
+                    row[k] = int(v) if k != "size" or v.isdigit() else v   # movingai: a map
                 elif k in FLOATS or k.startswith("phase_"):
                     row[k] = float(v)
                 elif k == "winnable":
@@ -503,8 +504,9 @@ def plot(rows: list[dict], path: str | Path, title: Optional[str] = None) -> Non
         plt.close(fig)
 
 
-def _size_name(family: str, size: int) -> str:
-    return f"{size}x{size}" if family == "city" else f"{size} rooms"
+def _size_name(family: str, size) -> str:
+    return (f"{size}x{size}" if family == "city" else str(size) if family == "movingai"
+            else f"{size} rooms")
 
 
 if __name__ == "__main__":

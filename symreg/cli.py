@@ -120,8 +120,10 @@ def _simulate(args) -> int:
         print(format_solution(solution), file=sys.stderr)
         return EXIT_UNWINNABLE
     if args.plot:
+        from .movingai import embedded_map
         from .plot import plot_run
-        plot_run(spec.world, run, args.plot, method=None if args.strategy else args.method)
+        plot_run(spec.world, run, args.plot, method=None if args.strategy else args.method,
+                 backdrop=embedded_map(args.spec))
     if args.json:
         print(json.dumps(run.to_json(), indent=2))
     else:
@@ -162,7 +164,7 @@ def _generate(args) -> int:
     from .generate import generate, scale_costs
     from .printer import to_srg
 
-    size = args.rooms if args.family == "rooms" else args.size
+    size = args.rooms if args.family in ("rooms", "building") else args.size
     world = scale_costs(generate(args.family, size, args.doors, args.seed), args.cost_scale)
     text = to_srg(world)
     if args.output:
@@ -170,6 +172,36 @@ def _generate(args) -> int:
     else:
         sys.stdout.write(text)
     return EXIT_OK
+
+
+def _import_movingai(args) -> int:
+    from .movingai import import_map, srg_text
+
+    imported = import_map(args.map, doors=args.doors, seed=args.seed, task=args.task,
+                          labels=dict(args.labels), start=args.start, cell_cost=args.cell_cost,
+                          narrow=args.narrow)
+    _refuse_overwriting(args.output, args.map)
+    text = srg_text(imported)
+    if args.output:
+        write_atomic(args.output, text)
+    else:
+        sys.stdout.write(text)
+    print(imported.summary(), file=sys.stderr)
+    return EXIT_OK
+
+
+def _cell(text: str) -> tuple[int, int]:
+    row, _, col = text.partition(",")
+    if not (row.strip().isdigit() and col.strip().isdigit()):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a cell ROW,COL")
+    return int(row), int(col)
+
+
+def _label(text: str) -> tuple[str, tuple[int, int]]:
+    name, eq, cell = text.partition("=")
+    if not eq or not name.isidentifier():
+        raise argparse.ArgumentTypeError(f"{text!r} is not NAME=ROW,COL")
+    return name, _cell(cell)
 
 
 def _bench(args) -> int:
@@ -199,6 +231,10 @@ def _bench(args) -> int:
         plot(rows, args.plot)
     print(table, end="")
     return EXIT_OK
+
+
+def _size(text: str) -> int | str:
+    return int(text) if text.isdigit() else text
 
 
 def _positive(text: str) -> float:
@@ -271,7 +307,8 @@ def _arguments() -> argparse.ArgumentParser:
     _engine_options(p, method=False)
     p.set_defaults(run=_compare)
 
-    p = sub.add_parser("generate", help="print a generated world (.srg): city grid or rooms")
+    p = sub.add_parser("generate", help="print a generated world (.srg): city grid, rooms, "
+                                        "building")
     family = p.add_subparsers(required=True, metavar="FAMILY", dest="family")
     for name, size, size_help, doors_help, text in (
             ("city", "--size", "cells per side (>= 2)", "uncertain streets (at most (N-1)^2)",
@@ -280,7 +317,9 @@ def _arguments() -> argparse.ArgumentParser:
              "a corridor with one-way rooms whose exits may be doors; task F goal"),
             ("patterns", "--size", "cells per side (>= 2)",
              "cells with three successor patterns each (the doors' place in this family)",
-             "the city grid, every street known, some cells' successors hidden patterns")):
+             "the city grid, every street known, some cells' successors hidden patterns"),
+            ("building", "--rooms", "rooms (>= 2)", "doors among the rooms' entrances and walls",
+             "corridors with rooms off them, metric costs; task F (printer & F kitchen)")):
         g = family.add_parser(name, help=text)
         g.add_argument(size, type=int, required=True, metavar="N", help=size_help)
         g.add_argument("--doors", type=int, required=True, metavar="K", help=doors_help)
@@ -290,13 +329,35 @@ def _arguments() -> argparse.ArgumentParser:
         g.add_argument("-o", "--output", metavar="FILE", help="write here instead of stdout")
         g.set_defaults(run=_generate)
 
+    p = sub.add_parser("import", help="a world (.srg) from a map file")
+    kind = p.add_subparsers(required=True, metavar="FORMAT")
+    g = kind.add_parser("movingai", help="a MovingAI grid map: rooms, corridors and doorways "
+                                         "(docs/real-maps.md)")
+    g.add_argument("map", metavar="MAP.map")
+    g.add_argument("-o", "--output", metavar="WORLD.srg", help="write here instead of stdout")
+    g.add_argument("--doors", default="all", metavar="all|N|none",
+                   help="how many doorways are unknown doors (default all)")
+    g.add_argument("--seed", type=int, default=0, metavar="S",
+                   help="for the doors picked and the labels not given")
+    g.add_argument("--task", default="F goal", metavar="LTL", help='default "F goal"')
+    g.add_argument("--labels", type=_label, nargs="+", default=[], metavar="NAME=ROW,COL",
+                   help="label the region of this cell (other propositions: seeded rooms)")
+    g.add_argument("--start", type=_cell, metavar="ROW,COL",
+                   help="start in the region of this cell (default: the first free cell)")
+    g.add_argument("--cell-cost", type=int, default=10, metavar="C",
+                   help="cost of a straight step (a diagonal: C*sqrt(2), rounded; default 10)")
+    g.add_argument("--narrow", type=int, default=4, metavar="W",
+                   help="free runs of at most W cells are narrow: doorways, corridors (default 4)")
+    g.set_defaults(run=_import_movingai)
+
     p = sub.add_parser("bench", help="the scaling benchmark on generated worlds (one subprocess "
                                      "per run); CSV, markdown table, plot")
     p.add_argument("--family", choices=FAMILIES, default="city")
     p.add_argument("--cost-scales", type=int, nargs="+", default=[1], metavar="F",
                    help="run each world with every cost multiplied by each F")
-    p.add_argument("--sizes", type=int, nargs="+", default=[4], metavar="N",
-                   help="city side lengths, or room counts")
+    p.add_argument("--sizes", type=_size, nargs="+", default=[4], metavar="N",
+                   help="city side lengths, room counts, or (movingai) maps: names in maps/ "
+                        "or paths")
     p.add_argument("--doors", type=int, nargs="+", default=[4], metavar="K")
     p.add_argument("--paired", action="store_true",
                    help="pair --sizes and --doors element-wise instead of running every pair")

@@ -12,9 +12,16 @@ winnable with every door closed: the uncertain passages are shortcuts over a kno
   exits (ahead to the corridor, or back) may be doors, seen only from inside or also through a
   window from the corridor. A room whose exits are all unseen doors is a trap the robot must not
   enter, although the optimistic shortest path goes through it: there the restriction binds and
-  the symbolic engine computes B by forward search (``b_method`` "forward"). Task ``F goal``.- ``patterns(size, k, seed)``: the city grid with every street known and ``k`` cells whose
+  the symbolic engine computes B by forward search (``b_method`` "forward"). Task ``F goal``.
+- ``patterns(size, k, seed)``: the city grid with every street known and ``k`` cells whose
   successors follow one of three patterns (the paper's own model), seen on arrival; every
   pattern keeps the cell's streets of the spanning tree, so every world stays winnable.
+- ``building(rooms, doors, seed)``: a floor plan in metres: parallel corridors joined at their
+  west end, rooms on both sides of each; a room's entrance, its walls to the rooms beside it and
+  to the room behind it (across to the next corridor) may be doors. Costs are decimetres between
+  centres. Only the entrances of the labelled rooms (printers, a kitchen) are always known, so
+  nearly every passage into or between rooms can be a door (the dense regime). Task ``F (printer
+  & F kitchen)``.
 
 ``scale_costs(world, factor)`` multiplies every cost (metric distances: the same world with
 costs x10 should cost an engine no more than twice as much).
@@ -22,6 +29,7 @@ costs x10 should cost an engine no more than twice as much).
 
 from __future__ import annotations
 
+import math
 import random
 
 from .errors import SymregError
@@ -30,7 +38,8 @@ from .parser import Spec, parse
 from .printer import to_srg
 
 FIREFIGHTING_TASK = "(!fire U extinguisher) & F fire"
-FAMILIES = ("city", "rooms", "patterns")
+FAMILIES = ("city", "rooms", "patterns", "building", "movingai")
+BUILDING_TASK = "F (printer & F kitchen)"
 
 
 # ----- the city grid ---------------------------------------------------------------------------
@@ -264,6 +273,116 @@ def scale_costs(world: World, factor: int) -> World:
                  world.environments)
 
 
+# ----- a building: corridors, rooms off them ----------------------------------------------------
+def _building_plan(rooms: int) -> tuple[int, int, list[tuple[int, str, int]]]:
+    """Corridors, columns per corridor, and the room slots (corridor, side "s"/"n", column
+    1..columns) in filling order: column by column along each corridor in turn."""
+    corridors = max(1, round(math.sqrt(rooms / 8)))
+    columns = max(1, math.ceil(rooms / (2 * corridors)))
+    slots = [(c, side, x) for c in range(corridors) for x in range(1, columns + 1)
+             for side in ("s", "n")][:rooms]
+    return corridors, columns, slots
+
+
+def _building_links(slots) -> list[tuple[tuple, tuple]]:
+    """Pairs of room slots that share a wall: beside each other, or back to back across the
+    rooms' row between corridor c (north side) and c + 1 (south side)."""
+    present = set(slots)
+    links = []
+    for c, side, x in slots:
+        if (c, side, x + 1) in present:
+            links.append(((c, side, x), (c, side, x + 1)))
+        if side == "n" and (c + 1, "s", x) in present:
+            links.append(((c, side, x), (c + 1, "s", x)))
+    return links
+
+
+def _building_labelled(rooms: int) -> int:
+    return min(3, rooms)     # two printers and a kitchen (one printer with two rooms)
+
+
+def building_capacity(rooms: int) -> int:
+    """How many doors ``building(rooms, ...)`` can have: every entrance but the labelled
+    rooms', and every wall between two rooms."""
+    if rooms < 2:
+        return 0
+    _, _, slots = _building_plan(rooms)
+    return len(slots) + len(_building_links(slots)) - _building_labelled(rooms)
+
+
+def building(rooms: int, doors: int, seed: int = 0) -> World:
+    """A building with ``rooms`` rooms and ``doors`` uncertain two-way doors (see the module doc).
+
+    Corridor ``c`` is the row of hall cells ``h{c}_{x}`` (x = 0 .. columns; x = 0 is the west
+    stairwell, joined to the next corridor's); room ``r{c}{s|n}{x}`` lies south or north of
+    hall cell x. Columns are 3-6 m wide and room rows 3-5 m deep (seeded), corridors 2 m; every
+    cost is the distance between the two centres in decimetres (known halls included). Start
+    ``h0_0`` (label ``base``); two rooms hold a ``printer``, one the ``kitchen``, and their
+    entrances are known, so the task can be done with every door closed. Environments:
+    ``all_open``, ``all_closed``, ``random``.
+    """
+    n = rooms
+    _check_int("rooms", n)
+    _check_int("doors", doors)
+    _check_int("seed", seed)
+    if n < 2:
+        raise SymregError(f"a building needs at least 2 rooms, for a printer and a kitchen "
+                          f"(got {n})")
+    capacity = building_capacity(n)
+    if not 0 <= doors <= capacity:
+        raise SymregError(f"a building with {n} rooms has {capacity} passages that can be "
+                          f"doors, so 0 to {capacity} doors (got {doors})")
+    rng = random.Random(seed)
+    corridors, columns, slots = _building_plan(n)
+    widths = [3.0] + [float(rng.randint(3, 6)) for _ in range(columns)]
+    xs = [sum(widths[:x]) + widths[x] / 2 for x in range(columns + 1)]
+    depths = {(c, side): float(rng.randint(3, 5)) for c in range(corridors) for side in "sn"}
+    hall_y, room_y, y = [], {}, 0.0
+    for c in range(corridors):     # south to north: rooms, corridor (2 m), rooms
+        room_y[(c, "s")] = y + depths[(c, "s")] / 2
+        y += depths[(c, "s")]
+        hall_y.append(y + 1.0)
+        y += 2.0
+        room_y[(c, "n")] = y + depths[(c, "n")] / 2
+        y += depths[(c, "n")]
+
+    def hall(c, x):
+        return f"h{c}_{x}"
+
+    def room(slot):
+        c, side, x = slot
+        return f"r{c}{side}{x}"
+
+    centre = {hall(c, x): (xs[x], hall_y[c]) for c in range(corridors) for x in range(columns + 1)}
+    centre.update({room(s): (xs[s[2]], room_y[s[:2]]) for s in slots})
+
+    def cost(a, b):
+        return max(1, round(10 * math.dist(centre[a], centre[b])))
+
+    printers_kitchen = rng.sample(slots, _building_labelled(n))
+    labels = {room(s): {"kitchen" if i == 0 else "printer"} for i, s in enumerate(printers_kitchen)}
+    labels[hall(0, 0)] = {"base"}
+    regions = [Region(name, frozenset(labels.get(name, ())), (round(p[0], 2), round(p[1], 2)))
+               for name, p in centre.items()]
+
+    known = [(hall(c, x), hall(c, x + 1)) for c in range(corridors) for x in range(columns)]
+    known += [(hall(c, 0), hall(c + 1, 0)) for c in range(corridors - 1)]
+    slotted = [(hall(s[0], s[2]), room(s)) for s in slots]
+    slotted += [(room(a), room(b)) for a, b in _building_links(slots)]
+    always = {(hall(s[0], s[2]), room(s)) for s in printers_kitchen}
+    gated = set(rng.sample([p for p in slotted if p not in always], doors))
+
+    edges, door_list = [], []
+    for a, b in known + slotted:
+        name = None
+        if (a, b) in gated:
+            name = f"d{len(door_list)}"
+            door_list.append(Door(name))
+        edges += [Edge(a, b, cost(a, b), name), Edge(b, a, cost(a, b), name)]
+    return _world(f"building{n}_d{doors}_s{seed}", regions, hall(0, 0), edges, door_list,
+                  BUILDING_TASK, rng)
+
+
 # ----- shared ------------------------------------------------------------------------------------
 def _world(name, regions, start, edges, doors, task, rng: random.Random) -> World:
     k = len(doors)
@@ -278,18 +397,26 @@ def _check_int(what: str, value) -> None:
         raise SymregError(f"{what} must be an integer (got {value!r})")
 
 
-def generate(family: str, size: int, doors: int, seed: int = 0) -> World:
-    """``city(size, doors, seed)`` or ``rooms(size, doors, seed)`` by family name."""
+def generate(family: str, size, doors: int, seed: int = 0) -> World:
+    """``city(size, doors, seed)``, ``rooms(size, ...)`` or ``building(size, ...)`` by family;
+    for ``movingai``, ``size`` names a map (``movingai.find_map``), imported with its defaults
+    (task ``F goal``; winnable with every door closed only while ``doors`` is at most the
+    import's ``spare`` count, see ``movingai.to_world``)."""
     if family == "city":
         return city(size, doors, seed)
     if family == "rooms":
         return rooms(size, doors, seed)
     if family == "patterns":
         return patterns(size, doors, seed)
+    if family == "building":
+        return building(size, doors, seed)
+    if family == "movingai":
+        from .movingai import find_map, import_map
+        return import_map(find_map(size), doors=doors, seed=seed).world
     raise SymregError(f"unknown world family {family!r}; choose one of {', '.join(FAMILIES)}")
 
 
-def capacity(family: str, size: int) -> int:
+def capacity(family: str, size) -> int:
     """The largest door count ``generate(family, size, ...)`` accepts."""
     if family == "city":
         return city_capacity(size)
@@ -297,6 +424,11 @@ def capacity(family: str, size: int) -> int:
         return rooms_capacity(size)
     if family == "patterns":
         return patterns_capacity(size)
+    if family == "building":
+        return building_capacity(size)
+    if family == "movingai":
+        from .movingai import decompose, find_map, read_map
+        return decompose(read_map(find_map(size))).doorways
     raise SymregError(f"unknown world family {family!r}; choose one of {', '.join(FAMILIES)}")
 
 

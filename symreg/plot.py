@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import math
 import os
+import textwrap
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Mapping, Optional, Sequence
 
@@ -33,17 +35,62 @@ PATH_C = "#1f4e9c"
 
 # ----- the map of one run -----------------------------------------------------------------------
 
+LARGE = 40   # beyond this many regions: no names, costs or step numbers, only what the run touched
+
+
+@dataclass
+class _Scene:
+    """What every drawing step of ``plot_run`` needs."""
+
+    world: World
+    run: Run
+    values: tuple[int, ...]     # the environment's fact values
+    knows: frozenset[int]       # facts known at the end of the run
+    pos: dict[str, tuple[float, float]]
+    half: float                 # half the side of a region's box (small worlds)
+    large: bool                 # dots instead of named boxes, no costs, no step numbers
+    backdrop: object = None     # a movingai.Backdrop
+    mapped: bool = False        # the backdrop's cells are the world's regions
+
+    def leg(self, u: str, v: str) -> list[tuple[float, float]]:
+        """The points of a move from u to v: through the map's cells when known, else straight."""
+        a, b = self.pos[u], self.pos[v]
+        if self.mapped:
+            cells = self.backdrop.route(u, v, (round(a[1]), round(a[0])),
+                                        (round(b[1]), round(b[0])))
+            return [(c, r) for r, c in cells]
+        return [a, b]
+
+    def crossing(self, u: str, v: str) -> tuple[float, float]:
+        """Where a move from u to v leaves u: the doorway on the map, else the midpoint."""
+        points = self.leg(u, v)
+        if self.mapped:
+            cells = self.backdrop.cells[v]
+            k = next(i for i, (x, y) in enumerate(points) if (round(y), round(x)) in cells)
+            if k > 0:
+                (x0, y0), (x1, y1) = points[k - 1], points[k]
+                return ((x0 + x1) / 2, (y0 + y1) / 2)
+        a, b = points[0], points[-1]
+        return ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
+
+
 def plot_run(world: World, run: Run, path: str | os.PathLike, known=None, *,
              actual: Optional[Sequence[int]] = None, method: Optional[str] = None,
-             subtitle: Optional[str] = None, figsize: tuple[float, float] = RUN_SIZE,
-             dpi: int = DPI) -> Path:
+             subtitle: Optional[str] = None, backdrop=None,
+             figsize: tuple[float, float] = RUN_SIZE, dpi: int = DPI) -> Path:
     """Draw ``run`` over the map of ``world`` and write it to ``path`` (PNG).
 
     Regions sit at their ``at`` coordinates (else a spring layout when networkx is importable,
     else a circle); passages are lines (two-way) or arrows (one-way), known ones solid grey.
     Gated passages (doors, successor patterns) are green when open and red when closed in the
     actual environment, and dashed grey when the robot still did not know them at the end of the
-    run. The trajectory is drawn on top with its step numbers.
+    run. The trajectory is drawn on top. Up to ``LARGE`` regions, regions are named boxes,
+    passages carry their costs and the trajectory its step numbers; beyond, regions are dots,
+    and only the trajectory, the doors it revealed, the start, the end and the labelled regions
+    stand out. ``backdrop`` (a ``movingai.Backdrop``: a grid map whose cells are the regions'
+    coordinates, as ``symreg import movingai`` writes them) is drawn underneath, rows downwards,
+    with the regions as dots; when its decomposition is the world's, moves follow the cells,
+    doors sit on their doorways and the regions the run visited are shaded.
 
     ``known``: the facts the robot knows at the end: a knowledge tuple (one entry per fact of
     ``world.facts``, None when unknown), or an iterable of fact names; by default, every fact
@@ -52,21 +99,53 @@ def plot_run(world: World, run: Run, path: str | os.PathLike, known=None, *,
     subtitle, which by default lists the path; ``subtitle`` replaces it.
     """
     from matplotlib.figure import Figure
-    from matplotlib.lines import Line2D
-    from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
 
-    values = _actual_values(world, run, actual)
-    knows = _known_facts(world, run, known)
     pos = layout(world)
-    gridded = all(r.at is not None for r in world.regions)
-    half = (0.3 if gridded else 0.22) * _spacing(pos)
-
+    large = len(world.regions) > LARGE or backdrop is not None
+    scene = _Scene(world, run, _actual_values(world, run, actual), _known_facts(world, run, known),
+                   pos, 0.0 if large else (0.3 if _gridded(world) else 0.22) * _spacing(pos),
+                   large, backdrop, backdrop is not None and set(world.region_names) <= set(
+                       backdrop.cells))
     fig = Figure(figsize=figsize, dpi=dpi)
-    ax = fig.add_axes((0.03, 0.1, 0.94, 0.8))
+    ax = fig.add_axes((0.03, 0.1, 0.94, 0.78))
     ax.set_aspect("equal")
     ax.axis("off")
+    if backdrop is not None:
+        _draw_map(ax, scene)
+    _draw_passages(ax, scene)
+    _draw_regions(ax, scene)
+    _draw_trajectory(ax, scene)
+    _draw_ends(ax, scene)
+    _frame(ax, scene)
+    _titles(fig, scene, method, subtitle)
+    _legend(fig, scene)
+    return save_atomic(fig, path)
 
-    # Passages: one line per pair of opposite edges with the same gate and cost.
+
+def _gridded(world: World) -> bool:
+    return all(r.at is not None for r in world.regions)
+
+
+def _draw_map(ax, scene: _Scene) -> None:
+    """The map's cells, row 0 at the top: walls grey, free cells white, the cells of the
+    regions the run visited pale blue."""
+    from matplotlib.colors import ListedColormap
+
+    grid = scene.backdrop.grid
+    shade = [[0 if grid.free((r, c)) else 1 for c in range(grid.width)]
+             for r in range(grid.height)]
+    if scene.mapped:
+        for name in set(scene.run.path):
+            for r, c in scene.backdrop.cells[name]:
+                shade[r][c] = 2
+    ax.imshow(shade, cmap=ListedColormap(["#ffffff", "#b8b8b8", "#dce8f7"]), vmin=0, vmax=2,
+              extent=(-0.5, grid.width - 0.5, grid.height - 0.5, -0.5), interpolation="nearest",
+              zorder=0)
+
+
+def _passages(world: World):
+    """(edge, its opposite or None): one entry per pair of opposite edges with the same gate
+    and cost (drawn as one line), one per other edge (an arrow)."""
     drawn = set()
     for e in world.edges:
         if e in drawn or e.source == e.target:
@@ -77,29 +156,81 @@ def plot_run(world: World, run: Run, path: str | os.PathLike, known=None, *,
         drawn.add(e)
         if back is not None:
             drawn.add(back)
+        yield e, back
+
+
+def _draw_passages(ax, scene: _Scene) -> None:
+    from matplotlib.collections import LineCollection
+    from matplotlib.patches import FancyArrowPatch
+
+    world, pos, half = scene.world, scene.pos, scene.half
+    faint: dict[tuple, list] = {}     # style -> segments (large worlds: one collection each)
+    marked: set[str] = set()          # doors already marked on the map
+    for e, back in _passages(world):
         gate = world.gates.get(e)
+        a, b = pos[e.source], pos[e.target]
         if gate is None:
             colour, style, width = KNOWN, "-", 1.6
-        elif gate[0] not in knows:
+        elif gate[0] not in scene.knows:
             colour, style, width = UNKNOWN_C, (0, (4, 3)), 1.6
         else:
-            exists = world.exists(e, values) or (back is not None and world.exists(back, values))
+            exists = world.exists(e, scene.values) or (
+                back is not None and world.exists(back, scene.values))
             colour, style, width = (OPEN_C if exists else CLOSED_C), "-", 3.0
-        a, b = pos[e.source], pos[e.target]
+        mid = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
+        closed = colour == CLOSED_C
+        if scene.backdrop is not None:    # the map shows the passages: mark the doors only
+            if gate is not None and (e.door or e.source) not in marked:
+                marked.add(e.door or e.source)
+                x, y = scene.crossing(e.source, e.target)
+                seen = colour != UNKNOWN_C
+                ax.plot(x, y, marker="x" if closed else "s", markersize=8 if seen else 5,
+                        markeredgewidth=2.2 if closed else 1.2, zorder=6,
+                        color=colour, markerfacecolor=colour if seen else "white")
+            continue
+        if scene.large:
+            if colour in (KNOWN, UNKNOWN_C):
+                faint.setdefault((colour, style if style == "-" else "dashed"), []).append((a, b))
+                continue
+            ax.plot(*zip(a, b), color=colour, lw=2.4, zorder=3, solid_capstyle="round")
+            if closed:
+                ax.plot(*mid, marker="x", color=CLOSED_C, markersize=7, markeredgewidth=2,
+                        zorder=3)
+            continue
         p, q = _clip(a, b, half), _clip(b, a, half)
         ax.add_patch(FancyArrowPatch(p, q, arrowstyle="-" if back is not None else "-|>",
                                      mutation_scale=14, color=colour, linestyle=style,
                                      linewidth=width, zorder=1, shrinkA=0, shrinkB=0))
-        mid = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
-        if gate is not None and gate[0] in knows and colour == CLOSED_C:
+        if closed:
             ax.plot(*mid, marker="x", color=CLOSED_C, markersize=11, markeredgewidth=2.5, zorder=3)
         else:
             ax.text(*mid, str(e.cost), fontsize=8, ha="center", va="center", color="#333333",
                     zorder=3, bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none"))
+    for (colour, style), segments in faint.items():
+        ax.add_collection(LineCollection(segments, colors=colour, linestyles=style,
+                                         linewidths=0.7, alpha=0.6, zorder=1))
 
-    # Regions.
-    for r in world.regions:
-        x, y = pos[r.name]
+
+def _draw_regions(ax, scene: _Scene) -> None:
+    from matplotlib.patches import FancyBboxPatch
+
+    if scene.large:
+        plain = [scene.pos[r.name] for r in scene.world.regions if not r.labels]
+        if plain:
+            ax.scatter(*zip(*plain), s=6, color="#7f7f7f", zorder=2, linewidths=0)
+        for r in scene.world.regions:
+            if r.labels:
+                x, y = scene.pos[r.name]
+                ax.plot(x, y, marker="D", markersize=6, color="#b30000", zorder=6,
+                        markeredgecolor="white")
+                ax.annotate(", ".join(sorted(r.labels)), (x, y), textcoords="offset points",
+                            xytext=(5, 4), fontsize=8, style="italic", color="#b30000", zorder=8,
+                            bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none",
+                                      alpha=0.8))
+        return
+    half = scene.half
+    for r in scene.world.regions:
+        x, y = scene.pos[r.name]
         fill = _fill(r.name)
         dark = fill == "#4d4d4d"
         ax.add_patch(FancyBboxPatch((x - half, y - half), 2 * half, 2 * half,
@@ -110,11 +241,28 @@ def plot_run(world: World, run: Run, path: str | os.PathLike, known=None, *,
                 va="center", zorder=6, color="white" if dark else "black", fontweight="bold")
         if labels:
             ax.text(x, y - 0.38 * half, labels, fontsize=8, ha="center", va="center", zorder=6,
-                    style="italic", color="#b30000" if dark is False else "white")
+                    style="italic", color="white" if dark else "#b30000")
 
-    # The trajectory: each leg shifted to the right of its direction, repeated legs further.
+
+def _draw_trajectory(ax, scene: _Scene) -> None:
+    """Each leg an arrow shifted to the right of its direction (repeated legs further), with
+    its step number; in large worlds one line through the path, an arrowhead on each leg."""
+    from matplotlib.patches import FancyArrowPatch
+
+    pos, half, path = scene.pos, scene.half, scene.run.path
+    steps = list(zip(path, path[1:]))
+    if scene.large:
+        for u, v in steps:
+            points = scene.leg(u, v)
+            ax.plot(*zip(*points), color=PATH_C, lw=2.2, zorder=4, solid_joinstyle="round",
+                    solid_capstyle="round")
+            k = len(points) // 2
+            a, b = (points[k - 1], points[k]) if len(points) > 2 else (
+                points[0], ((points[0][0] + points[1][0]) / 2, (points[0][1] + points[1][1]) / 2))
+            ax.add_patch(FancyArrowPatch(a, b, arrowstyle="-|>", mutation_scale=12,
+                                         color=PATH_C, lw=0, zorder=4, shrinkA=0, shrinkB=0))
+        return
     legs_seen: dict[tuple[str, str], int] = {}
-    steps = list(zip(run.path, run.path[1:]))
     for i, (u, v) in enumerate(steps, start=1):
         a, b = pos[u], pos[v]
         dx, dy = b[0] - a[0], b[1] - a[1]
@@ -132,44 +280,87 @@ def plot_run(world: World, run: Run, path: str | os.PathLike, known=None, *,
         ax.text(mx, my, str(i), fontsize=8, ha="center", va="center", color="white",
                 fontweight="bold", zorder=5,
                 bbox=dict(boxstyle="circle,pad=0.25", fc=PATH_C, ec="white", lw=1.0))
-    if run.path:
-        sx, sy = pos[run.path[0]]
-        ax.add_patch(FancyBboxPatch((sx - half, sy - half), 2 * half, 2 * half,
-                                    boxstyle=f"round,pad=0,rounding_size={half * 0.25}",
-                                    fc="none", ec=PATH_C, lw=3.0, zorder=3))
-        ex, ey = pos[run.path[-1]]
-        ax.plot(ex + 0.72 * half, ey + 0.72 * half, marker="*", markersize=18, zorder=7,
-                color="#ffb000" if run.reached else CLOSED_C, markeredgecolor="#333333")
 
-    xs = [p[0] for p in pos.values()]
-    ys = [p[1] for p in pos.values()]
-    margin = 1.25 * half
+
+def _draw_ends(ax, scene: _Scene) -> None:
+    """The start (a ring or a frame) and where the run ends (a star: gold when the task is
+    done, red when not)."""
+    from matplotlib.patches import FancyBboxPatch
+
+    if not scene.run.path:
+        return
+    star = "#ffb000" if scene.run.reached else CLOSED_C
+    (sx, sy), (ex, ey) = scene.pos[scene.run.path[0]], scene.pos[scene.run.path[-1]]
+    if scene.large:
+        ax.plot(sx, sy, marker="o", markersize=13, markerfacecolor="none", markeredgecolor=PATH_C,
+                markeredgewidth=2.5, zorder=7)
+        ax.plot(ex, ey, marker="*", markersize=18, color=star, markeredgecolor="#333333", zorder=7)
+        return
+    half = scene.half
+    ax.add_patch(FancyBboxPatch((sx - half, sy - half), 2 * half, 2 * half,
+                                boxstyle=f"round,pad=0,rounding_size={half * 0.25}",
+                                fc="none", ec=PATH_C, lw=3.0, zorder=3))
+    ax.plot(ex + 0.72 * half, ey + 0.72 * half, marker="*", markersize=18, zorder=7,
+            color=star, markeredgecolor="#333333")
+
+
+def _frame(ax, scene: _Scene) -> None:
+    if scene.backdrop is not None:
+        grid = scene.backdrop.grid
+        ax.set_xlim(-0.5, grid.width - 0.5)
+        ax.set_ylim(grid.height - 0.5, -0.5)
+        return
+    xs = [p[0] for p in scene.pos.values()]
+    ys = [p[1] for p in scene.pos.values()]
+    margin = 1.25 * scene.half if not scene.large else 0.03 * max(_extent(scene.pos.values()), 1)
     ax.set_xlim(min(xs) - margin, max(xs) + margin)
     ax.set_ylim(min(ys) - margin, max(ys) + margin)
 
+
+def _titles(fig, scene: _Scene, method: Optional[str], subtitle: Optional[str]) -> None:
+    run = scene.run
     if run.reached:
         numbers = (f"cost {run.cost}, best response {run.best_response_cost}, "
                    f"regret {run.regret}")
     else:
         numbers = f"the task is NOT done (cost so far {run.cost})"
-    fig.suptitle(f"{world.name} in environment {run.environment or '(unnamed)'}: {numbers}",
-                 fontsize=13, fontweight="bold", y=0.975)
+    title = f"{scene.world.name} in environment {run.environment or '(unnamed)'}: {numbers}"
+    fig.suptitle("\n".join(textwrap.wrap(title, 80)), fontsize=13, fontweight="bold", y=0.98)
     if subtitle is None:
+        steps = len(run.path) - 1 if run.path else 0
+        shown = list(run.path)
+        if len(shown) > 12:
+            shown = shown[:5] + [f"... ({len(shown) - 10} more) ..."] + shown[-5:]
         subtitle = (f"{method} strategy, " if method else "") + \
-            f"{len(steps)} steps: {' → '.join(run.path)}"
-    fig.text(0.5, 0.925, subtitle,
-             fontsize=9, ha="center", va="center", wrap=True)
+            f"{steps} steps: {' → '.join(shown)}"
+    fig.text(0.5, 0.905, "\n".join(textwrap.wrap(subtitle, 130)[:3]), fontsize=9,
+             ha="center", va="center")
 
-    handles = [Line2D([], [], color=PATH_C, lw=2.6, marker=">", label="trajectory (step numbers)"),
-               Line2D([], [], color=KNOWN, lw=1.6, label="known passage (cost)"),
-               Line2D([], [], color=OPEN_C, lw=3.0, label="door open"),
-               Line2D([], [], color=CLOSED_C, lw=3.0, marker="x", markersize=9,
-                      markeredgewidth=2, label="door closed"),
-               Line2D([], [], color=UNKNOWN_C, lw=1.6, ls=(0, (4, 3)),
-                      label="door still unknown to the robot")]
-    fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=9, frameon=False,
-               bbox_to_anchor=(0.5, 0.01))
-    return save_atomic(fig, path)
+
+def _legend(fig, scene: _Scene) -> None:
+    from matplotlib.lines import Line2D
+
+    on_map = scene.backdrop is not None
+    handles = [Line2D([], [], color=PATH_C, lw=2.6, marker=">",
+                      label="trajectory" + ("" if scene.large else " (step numbers)"))]
+    if not on_map:
+        handles.append(Line2D([], [], color=KNOWN, lw=1.6, label="known passage"
+                              + ("" if scene.large else " (cost)")))
+    mark = dict(ls="none", marker="s", markersize=8) if on_map else dict(lw=3.0)
+    handles += [Line2D([], [], color=OPEN_C, label="door seen open", **mark),
+                Line2D([], [], color=CLOSED_C, lw=0 if on_map else 3.0, marker="x",
+                       markersize=9, markeredgewidth=2, label="door seen closed")]
+    handles.append(Line2D([], [], ls="none", marker="s", markersize=5, color=UNKNOWN_C,
+                          markerfacecolor="white", label="door the robot never saw")
+                   if on_map else Line2D([], [], color=UNKNOWN_C, lw=1.6, ls=(0, (4, 3)),
+                                         label="door the robot never saw"))
+    if scene.large:
+        handles += [Line2D([], [], ls="none", marker="o", markersize=10, markerfacecolor="none",
+                           markeredgecolor=PATH_C, markeredgewidth=2, label="start"),
+                    Line2D([], [], ls="none", marker="D", markersize=6, color="#b30000",
+                           label="labelled region")]
+    fig.legend(handles=handles, loc="lower center", ncol=4 if scene.large else 3, fontsize=9,
+               frameon=False, bbox_to_anchor=(0.5, 0.01))
 
 
 def layout(world: World) -> dict[str, tuple[float, float]]:
@@ -337,8 +528,8 @@ def plot_comparison(rows, path: str | os.PathLike, *, title: Optional[str] = Non
               frameon=False, fontsize=9)
     n = next((d.get("environments") for d in data if d.get("environments")), None)
     over = f" (costs over {n} environments)" if n else ""
-    fig.suptitle(title or f"{world or 'the world'}: methods compared{over}", fontsize=12,
-                 fontweight="bold", y=0.96)
+    title = title or f"{world or 'the world'}: methods compared{over}"
+    fig.suptitle("\n".join(textwrap.wrap(title, 90)), fontsize=12, fontweight="bold", y=0.96)
     return save_atomic(fig, path)
 
 

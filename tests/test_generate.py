@@ -3,6 +3,7 @@ door closed; the rooms family makes the best response's restriction bind; engine
 
 from __future__ import annotations
 
+import math
 import os
 from collections import deque
 
@@ -12,8 +13,8 @@ from symreg.cli import main
 from symreg.errors import SymregError
 from symreg.explicit import ExplicitEngine
 from symreg.files import write_atomic
-from symreg.generate import (as_spec, capacity, city, city_capacity, generate, rooms,
-                             rooms_capacity)
+from symreg.generate import (BUILDING_TASK, as_spec, building, building_capacity, capacity, city,
+                             city_capacity, generate, rooms, rooms_capacity)
 from symreg.model import World
 from symreg.parser import load, parse
 from symreg.printer import to_srg
@@ -21,6 +22,7 @@ from symreg.symbolic import SymbolicEngine
 
 CITIES = [(2, 0, 0), (2, 1, 3), (3, 2, 0), (3, 4, 1), (4, 5, 2), (5, 16, 0), (6, 10, 7)]
 ROOMS = [(1, 0, 0), (1, 3, 1), (3, 4, 0), (4, 6, 2), (5, 15, 3)]
+BUILDINGS = [(2, 0, 0), (3, 1, 1), (5, 5, 2), (9, 13, 3), (20, 30, 4), (64, 140, 5)]
 
 
 def _all_worlds():
@@ -28,6 +30,8 @@ def _all_worlds():
         yield city(size, doors, seed)
     for n, doors, seed in ROOMS:
         yield rooms(n, doors, seed)
+    for n, doors, seed in BUILDINGS:
+        yield building(n, doors, seed)
 
 
 @pytest.mark.parametrize("world", list(_all_worlds()), ids=lambda w: w.name)
@@ -37,7 +41,7 @@ def test_round_trip(world):
     assert as_spec(world).world == world
 
 
-@pytest.mark.parametrize("make, args", [(city, (5, 8)), (rooms, (4, 7))])
+@pytest.mark.parametrize("make, args", [(city, (5, 8)), (rooms, (4, 7)), (building, (6, 5))])
 def test_deterministic_per_seed(make, args):
     assert make(*args, seed=3) == make(*args, seed=3)
     assert to_srg(make(*args, seed=3)) == to_srg(make(*args, seed=3))
@@ -51,6 +55,7 @@ def test_generators_do_not_touch_the_global_rng():
     random.seed(1)
     city(6, 10, 4)
     rooms(4, 6, 4)
+    building(8, 6, 4)
     assert random.random() == expected
 
 
@@ -89,6 +94,31 @@ def test_rooms_shape(n, doors, seed):
     assert f"h{n}" in _reachable(w, avoid=None)
 
 
+@pytest.mark.parametrize("n, doors, seed", BUILDINGS)
+def test_building_shape(n, doors, seed):
+    w = building(n, doors, seed)
+    room_names = [r.name for r in w.regions if r.name.startswith("r")]
+    assert len(room_names) == n and len(w.doors) == doors
+    assert sum(e.door is not None for e in w.edges) == 2 * doors   # two-way doors
+    assert w.task == BUILDING_TASK and w.start == "h0_0"
+    labels = sorted(label for r in w.regions for label in r.labels)
+    assert labels == ["base", "kitchen"] + ["printer"] * min(2, n - 1)
+    # metric costs: decimetres between the centres, 2.5 m at least
+    for e in w.edges:
+        a, b = w.region(e.source).at, w.region(e.target).at
+        assert e.cost == round(10 * math.dist(a, b)) >= 25
+    # every door is seen from both sides; no door on a corridor
+    for fact in w.facts:
+        ends = {x for e in w.edges if e.door == fact.name for x in (e.source, e.target)}
+        assert fact.revealed_at == ends and any(x.startswith("r") for x in ends)
+    # the dense regime: at full capacity most passages are doors
+    if doors == building_capacity(n) and n >= 8:
+        assert doors > (len(w.edges) // 2) / 2     # of the passages (two edges each)
+    # with every door closed the labelled rooms (and every hall) can still be reached
+    reach = _reachable(w, avoid=None)
+    assert {r.name for r in w.regions if r.labels or r.name.startswith("h")} <= reach
+
+
 def _reachable(world: World, avoid) -> set[str]:
     """Regions reachable from the start over known edges, never entering ``avoid``."""
     seen, todo = {world.start}, deque([world.start])
@@ -108,7 +138,8 @@ def _without_doors(world: World) -> World:
 
 
 @pytest.mark.parametrize("world", [city(2, 1, 0), city(3, 4, 1), city(4, 5, 2), city(5, 3, 3),
-                                   rooms(2, 6, 0), rooms(4, 12, 1), rooms(3, 5, 2)],
+                                   rooms(2, 6, 0), rooms(4, 12, 1), rooms(3, 5, 2),
+                                   building(3, 1, 0), building(4, 3, 1), building(5, 5, 2)],
                          ids=lambda w: w.name)
 def test_winnable_with_every_door_closed(world):
     assert ExplicitEngine(as_spec(_without_doors(world))).winnable
@@ -125,7 +156,8 @@ def test_rooms_make_the_restriction_bind():
 
 
 @pytest.mark.parametrize("world", [city(3, 2, 0), city(3, 4, 1), city(4, 3, 5), city(4, 4, 0),
-                                   rooms(3, 4, 3), rooms(4, 6, 3), rooms(4, 6, 5)],
+                                   rooms(3, 4, 3), rooms(4, 6, 3), rooms(4, 6, 5),
+                                   building(4, 3, 0), building(6, 4, 1), building(5, 5, 3)],
                          ids=lambda w: w.name)
 def test_engines_agree(world):
     spec = as_spec(world)
@@ -146,6 +178,8 @@ def test_a_binding_world_is_among_the_cross_checked():
     (lambda: city(4.0, 1, 0), "size must be an integer"),
     (lambda: rooms(0, 0, 0), "at least 1 room"),
     (lambda: rooms(2, 7, 0), "0 to 6 doors"),
+    (lambda: building(1, 0, 0), "at least 2 rooms"),
+    (lambda: building(4, 4, 0), "0 to 3 doors"),
     (lambda: generate("maze", 3, 1), "unknown world family"),
 ])
 def test_errors(call, message):
@@ -158,6 +192,9 @@ def test_capacities():
     assert rooms_capacity(5) == 15 == capacity("rooms", 5)
     city(4, city_capacity(4), 0)
     rooms(3, rooms_capacity(3), 0)
+    # a building's entrances (but the 3 labelled rooms') and walls between rooms
+    assert building_capacity(4) == 4 + 2 - 3 == capacity("building", 4)
+    building(9, building_capacity(9), 0)
 
 
 def test_cli_generate(tmp_path, capsys):
@@ -169,6 +206,8 @@ def test_cli_generate(tmp_path, capsys):
     assert capsys.readouterr().out == ""
     assert load(out).world == rooms(3, 4, 2)
     assert os.listdir(tmp_path) == ["r.srg"]
+    assert main(["generate", "building", "--rooms", "5", "--doors", "2", "--seed", "3"]) == 0
+    assert parse(capsys.readouterr().out).world == building(5, 2, 3)
     assert main(["generate", "city", "--size", "3", "--doors", "9"]) == 2
     assert "0 to 4 doors" in capsys.readouterr().err
 

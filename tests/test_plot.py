@@ -174,3 +174,83 @@ def test_cli_plots(cli, tmp_path):
     assert png_size(out) == expected(plot.COMPARISON_SIZE)
     r = cli("simulate", FIREFIGHTING, "--env", "T1", "--plot", tmp_path / "nope" / "x.png")
     assert r.code == 2 and "cannot write" in r.err
+
+
+# ----- plots that scale --------------------------------------------------------------------------
+MAPS = Path(__file__).resolve().parent.parent / "maps"
+
+
+@pytest.fixture
+def drawn(monkeypatch):
+    """The figures plot_run renders, kept instead of written."""
+    figures = []
+
+    def keep(fig, path):
+        figures.append(fig)
+        return Path(path)
+
+    monkeypatch.setattr(plot, "save_atomic", keep)
+    return figures
+
+
+def texts(fig) -> list[str]:
+    return [t.get_text() for ax in fig.axes for t in ax.texts]
+
+
+def test_small_world_names_regions_and_costs(drawn, firefighting):
+    spec, run = firefighting
+    plot.plot_run(spec.world, run, "x.png")
+    shown = texts(drawn[0])
+    assert set(spec.world.region_names) <= set(shown)
+    assert {str(e.cost) for e in spec.world.edges} <= set(shown)
+
+
+def test_large_world_drops_names_costs_and_step_numbers(drawn):
+    from symreg.generate import as_spec, city
+    spec = as_spec(city(8, 10, 0))
+    assert len(spec.world.regions) > plot.LARGE
+    _, run = simulate(spec, "random")
+    plot.plot_run(spec.world, run, "x.png")
+    shown = texts(drawn[0])
+    labelled = [r for r in spec.world.regions if r.labels]
+    assert sorted(shown) == sorted(", ".join(sorted(r.labels)) for r in labelled)
+    subtitle = next(t.get_text() for t in drawn[0].texts if "steps:" in t.get_text())
+    # the path, shortened to fit in three lines
+    assert subtitle.count("\n") <= 2 and ("more" in subtitle) == (len(run.path) > 12)
+
+
+def test_imported_map_is_drawn_underneath(drawn, tmp_path):
+    from symreg.movingai import embedded_map, import_map, srg_text
+    imported = import_map(MAPS / "den101d.map", doors=4, seed=1, task="F exit")
+    path = tmp_path / "den.srg"
+    path.write_text(srg_text(imported))
+    spec = load(path)
+    _, run = simulate(spec, "all_closed")
+    backdrop = embedded_map(path)
+    plot.plot_run(spec.world, run, "x.png", backdrop=backdrop)
+    ax = drawn[0].axes[0]
+    assert len(ax.images) == 1
+    shading = ax.images[0].get_array()
+    visited = {cell for name in run.path for cell in backdrop.cells[name]}
+    assert {(r, c) for r, c in zip(*(shading == 2).nonzero())} == visited
+    # each move follows free cells of its two regions, one step (at most diagonal) at a time
+    for u, v in zip(run.path, run.path[1:]):
+        cells = backdrop.route(u, v, imported.decomposition.areas[
+            spec.world.region_index[u]].anchor, imported.decomposition.areas[
+            spec.world.region_index[v]].anchor)
+        assert set(cells) <= backdrop.cells[u] | backdrop.cells[v]
+        assert all(max(abs(a - c), abs(b - d)) == 1 for (a, b), (c, d) in zip(cells, cells[1:]))
+    # one marker per door, none per known passage
+    markers = [line for line in ax.lines if line.get_marker() in ("s", "x")]
+    assert len(markers) == len(spec.world.doors)
+
+
+def test_cli_plots_an_imported_map(cli, tmp_path):
+    world = tmp_path / "room.srg"
+    r = cli("import", "movingai", MAPS / "room-64-64-16.map", "--doors", "6", "--task", "F p1",
+            "--labels", "p1=50,50", "-o", world)
+    assert r.code == 0, r.err
+    out = tmp_path / "room.png"
+    r = cli("simulate", world, "--env", "random", "--plot", out, "--quiet")
+    assert r.code == 0, r.err
+    assert png_size(out) == expected(plot.RUN_SIZE)
