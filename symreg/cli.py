@@ -273,7 +273,6 @@ def _import_movingai(args) -> int:
     imported = import_map(args.map, doors=args.doors, seed=args.seed, task=args.task,
                           labels=dict(args.labels), start=args.start, cell_cost=args.cell_cost,
                           narrow=args.narrow)
-    _refuse_overwriting(args.output, args.map)
     text = srg_text(imported)
     if args.output:
         write_atomic(args.output, text)
@@ -435,8 +434,8 @@ def _arguments() -> argparse.ArgumentParser:
     kind = p.add_subparsers(required=True, metavar="FORMAT")
     g = kind.add_parser("movingai", help="a MovingAI grid map: rooms, corridors and doorways "
                                          "(docs/real-maps.md)")
-    g.add_argument("map", metavar="MAP.map")
-    g.add_argument("-o", "--output", metavar="WORLD.srg", help="write here instead of stdout")
+    _input(g, "map", metavar="MAP.map")
+    _output(g, "-o", "--output", metavar="WORLD.srg", help="write here instead of stdout")
     g.add_argument("--doors", default="all", metavar="all|N|none",
                    help="how many doorways are unknown doors (default all)")
     g.add_argument("--seed", type=int, default=0, metavar="S",

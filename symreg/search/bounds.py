@@ -70,7 +70,7 @@ class Distances:
         self._graphs: dict[int, object] = {}   # usable doors -> distances (lists, or A*'s memo)
         everything, _ = self._backward(self.all_doors)    # A*'s heuristic
         plain, _ = self._backward(0)
-        self.heuristic = everything
+        self.heuristic, self.plain = everything, plain
         self.binding = any(d < INF and plain[s] == INF for s, d in enumerate(everything))
 
     @property
@@ -207,26 +207,28 @@ class Distances:
     def _cooperative(self, closed: int) -> float:
         """The cheapest play in T_opt(K) from the start that only takes winning moves: a move
         wins iff the target's sure-edge distance is finite when every newly seen door is
-        closed (the environment's worst answer)."""
+        closed (the environment's worst answer). Only the doors seen open matter (for moves
+        and for winning), so they are the state's knowledge; an A* with d_opt(K), the same
+        play without the restriction, as its consistent heuristic."""
         nq, seen = self.nq, self.seen
-        known0 = seen[self.x0]
-        if self.pessimistic(known0 & ~closed, self.start) == INF:
+        opened0 = seen[self.x0] & ~closed
+        if self.pessimistic(opened0, self.start) == INF:
             return INF
-        heap = [(0, self.start, known0)]
+        heap = [(self.optimistic(closed, self.start), 0, self.start, opened0)]
         settled = set()
         while heap:
-            d, s, known = heapq.heappop(heap)
-            if (s, known) in settled:
+            _, d, s, opened = heapq.heappop(heap)
+            if (s, opened) in settled:
                 continue
-            settled.add((s, known))
+            settled.add((s, opened))
             x, q = divmod(s, nq)
             if q in self.accepting:
                 return d
-            opened = known & ~closed
             for t, w, door in self.out[x]:
                 if door >= 0 and not (opened >> door) & 1:
                     continue
                 u = t * nq + self.step[q][t]
-                if self.pessimistic(opened, u) < INF:
-                    heapq.heappush(heap, (d + w, u, known | seen[t]))
+                if self.plain[u] < INF or self.pessimistic(opened, u) < INF:
+                    heapq.heappush(heap, (d + w + self.optimistic(closed, u), d + w, u,
+                                          opened | (seen[t] & ~closed)))
         return INF
