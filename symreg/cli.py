@@ -6,13 +6,11 @@ import argparse
 import json
 import os
 import re
-import signal
 import sys
-from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
-from . import __version__
+from . import __version__, deadline
 from .errors import ResourceLimit, SymregError
 from .files import write_atomic
 from .export import FORMATS, export_to
@@ -23,7 +21,7 @@ from .strategy import read as read_strategy
 from .strategy import save
 from .symbolic.backend import bdd_limit
 from .report import format_comparison, format_run, format_solution, format_summary
-from .solve import (ENGINES, METHODS, assigned_environment, compare, make_engine, simulate,
+from .solve import (ENGINES, METHODS, assigned_environment, compare_rows, make_engine, simulate,
                     simulate_strategy_file)
 
 EXIT_OK, EXIT_UNWINNABLE, EXIT_ERROR = 0, 1, 2
@@ -35,9 +33,16 @@ DESCRIPTION = ("Minimum-regret strategies for a robot with a co-safe LTL task in
 def main(argv: list[str] | None = None) -> int:
     parser = _arguments()
     args = parser.parse_args(argv)
+    seconds = getattr(args, "time_limit", None)  # bench has its own per run
+    if seconds:
+        return deadline.run(lambda: _run(args), seconds, lambda reports: _killed(args, reports))
+    return _run(args)
+
+
+def _run(args) -> int:
     try:
         _check_paths(args)
-        with _time_limit(getattr(args, "time_limit", None)), bdd_limit(_max_memory(args)):
+        with bdd_limit(_max_memory(args)):
             return args.run(args)  # (bench has its own limits per run)
     except SymregError as error:
         print(error, file=sys.stderr)
@@ -107,6 +112,13 @@ def _same_file(a: str, b: str) -> bool:
         return False
 
 
+def _killed(args, reports: list[dict]) -> None:
+    """The command was stopped inside the BDD package at its time limit: what it finished
+    (the rows of ``compare``) is printed here."""
+    if args.run is _compare:
+        _print_comparison(args, reports)
+
+
 def _load(path: str):
     spec = load(path)
     for warning in spec.warnings:
@@ -151,30 +163,11 @@ def _max_memory(args) -> int | None:
     return int(mib * 2**20) if mib else None
 
 
-@contextmanager
-def _time_limit(seconds: float | None):
-    """--timeout: a plain error once the wall-clock time is up (checked between BDD
-    operations, which Python cannot interrupt)."""
-    if not seconds:
-        yield
-        return
-
-    def expire(*_):
-        raise ResourceLimit(f"the time limit of {seconds:g} s was reached")
-
-    previous = signal.signal(signal.SIGALRM, expire)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
-    try:
-        yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
-
-
 def _solve(args) -> int:
     spec = _load(args.spec)
     engine = _engine(args, spec)
     solution = engine.solve(args.method)
+    deadline.finished()
     if args.output and solution.strategy is not None:
         save(solution, engine, args.output)
     if args.json:
@@ -193,6 +186,7 @@ def _simulate(args) -> int:
         solution = None
     else:
         solution, run = simulate(spec, env, args.method, _engine(args, spec))
+    deadline.finished()
     if run is None:
         print(format_solution(solution), file=sys.stderr)
         return EXIT_UNWINNABLE
@@ -231,16 +225,36 @@ def _environment(args, spec):
 
 
 def _compare(args) -> int:
-    spec = _load(args.spec)
-    rows = compare(spec, engine=_engine(args, spec))
-    if args.plot:
+    rows, stopped = [], None
+    try:
+        spec = _load(args.spec)
+        for row in compare_rows(spec, args.methods, _engine(args, spec)):
+            rows.append(row)
+            deadline.report(row.to_json())
+    except ResourceLimit as limit:  # keep the rows that finished, not the frames (BDDs)
+        stopped = str(limit)
+    deadline.finished()
+    if rows and not rows[0].solution.winnable:
+        s = rows[0].solution
+        print(json.dumps({"world": s.world, "winnable": False, "reason": s.reason}, indent=2)
+              if args.json else f"world {s.world}: no strategy guarantees the task: {s.reason}")
+        return EXIT_UNWINNABLE
+    if args.plot and stopped is None:
         from .plot import plot_comparison
         plot_comparison(rows, args.plot)
+    _print_comparison(args, [r.to_json() for r in rows])
+    if stopped is not None:
+        raise ResourceLimit(stopped)
+    return EXIT_OK
+
+
+def _print_comparison(args, rows: list[dict]) -> None:
+    """The table (or JSON) of the rows that finished, and the methods that did not."""
+    unfinished = args.methods[len(rows):]
     if args.json:
-        print(json.dumps([r.to_json() for r in rows], indent=2))
+        print(json.dumps(rows + [{"method": m, "finished": False} for m in unfinished], indent=2))
     else:
-        print(format_comparison(rows))
-    return EXIT_OK if rows[0].solution.winnable else EXIT_UNWINNABLE
+        print(format_comparison(rows, unfinished))
 
 
 def _export(args) -> int:
@@ -340,6 +354,17 @@ def _positive(text: str) -> float:
     return value
 
 
+def _methods(text: str) -> list[str]:
+    methods = [m.strip() for m in text.split(",")]
+    unknown = [m for m in methods if m not in METHODS]
+    if unknown or not methods:
+        raise argparse.ArgumentTypeError(f"unknown method {unknown[0] if unknown else text!r}; "
+                                         f"choose among {', '.join(METHODS)}")
+    if len(set(methods)) < len(methods):
+        raise argparse.ArgumentTypeError(f"a method is given twice in {text!r}")
+    return methods
+
+
 def _engine_options(p: argparse.ArgumentParser, method: bool = True) -> None:
     if method:
         p.add_argument("--method", choices=METHODS, default="exact",
@@ -406,6 +431,8 @@ def _arguments() -> argparse.ArgumentParser:
     _input(p, "spec", metavar="SPEC")
     _output(p, "--plot", metavar="FILE", suffixes=(".png",),
             help="bar chart of the methods (PNG)")
+    p.add_argument("--methods", type=_methods, default=list(METHODS), metavar="M,...",
+                   help=f"the methods to compare, in this order (default {','.join(METHODS)})")
     _engine_options(p, method=False)
     p.set_defaults(run=_compare)
 

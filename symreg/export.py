@@ -118,7 +118,9 @@ def _escape(text: str) -> str:
 def export(file: StrategyFile, fmt: str) -> str | bytes:
     """The strategy in ``fmt``: text for dot/json/dddmp, bytes for svg."""
     doc = file.doc
-    title = f"{doc['world']}: {doc['method']} strategy, regret {doc['values'].get('regret')}"
+    regret = doc["values"].get("regret")
+    title = f"{doc['world']}: {doc['method']} strategy, " + (
+        "does not guarantee the task" if regret is None else f"regret {regret}")
     if fmt == "dot":
         return _Diagram(file).dot(title)
     if fmt == "svg":

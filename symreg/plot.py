@@ -323,7 +323,7 @@ def _titles(fig, scene: _Scene, method: Optional[str], subtitle: Optional[str]) 
         numbers = (f"cost {run.cost}, best response {run.best_response_cost}, "
                    f"regret {run.regret}")
     else:
-        numbers = f"the task is NOT done (cost so far {run.cost})"
+        numbers = f"{run.ending or 'the task is not done'} (cost so far {run.cost})"
     title = f"{scene.world.name} in environment {run.environment or '(unnamed)'}: {numbers}"
     fig.suptitle("\n".join(textwrap.wrap(title, 80)), fontsize=13, fontweight="bold", y=0.98)
     if subtitle is None:

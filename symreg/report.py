@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .result import Run, Solution, json_number
+from .result import Run, Solution, describe_claim
 
 
 def format_solution(s: Solution) -> str:
@@ -18,7 +18,7 @@ def format_solution(s: Solution) -> str:
         lines.append(f"  regret attained {_where(w)}: path {' '.join(w.path)} costs {w.cost}, "
                      f"the best response {w.best_response_cost}")
     if s.claimed_regret is not None:
-        lines.append(f"  Algorithm 1 claims regret {json_number(s.claimed_regret)} (eq. 19)")
+        lines.append(f"  {describe_claim(s.claimed_regret)}")
     lines.append(f"  {s.seconds:.3f} s")
     return "\n".join(lines)
 
@@ -39,22 +39,32 @@ def _where(w) -> str:
 def format_run(r: Run) -> str:
     path = " ".join(r.path)
     if not r.reached:
-        return f"environment {r.environment}: path {path}: the task is NOT done"
+        return f"environment {r.environment}: path {path}: {r.ending or 'the task is not done'}"
     return (f"environment {r.environment}: path {path}, cost {r.cost}, best response "
             f"{r.best_response_cost}, regret {r.regret}")
 
 
-def format_comparison(rows) -> str:
+def format_comparison(rows: list[dict], unfinished=()) -> str:
+    """The table of ``compare`` from its rows' JSON; the methods in ``unfinished`` were
+    stopped by the time limit (the first while it ran, the others before they started)."""
     header = ["method", "regret", "worst-case", "best-case", "mean cost", "failures", "seconds"]
     table = [header]
-    for r in rows:
-        j = r.to_json()
-        table.append([r.method, _cell(j["regret"]), _cell(j["worst_case_cost"]),
+    for j in rows:
+        table.append([j["method"], _cell(j["regret"]), _cell(j["worst_case_cost"]),
                       _cell(j["best_case_cost"]), _cell(j["mean_cost"]),
-                      f"{r.failures}/{r.environments}", f"{j['seconds']:.3f}"])
+                      f"{j['failures']}/{j['environments']}", f"{j['seconds']:.3f}"])
+    for i, method in enumerate(unfinished):
+        table.append([method, "time limit" if i == 0 else "not run", *["-"] * 5])
     widths = [max(len(row[i]) for row in table) for i in range(len(header))]
     lines = ["| " + " | ".join(c.ljust(w) for c, w in zip(row, widths)) + " |" for row in table]
     lines.insert(1, "|" + "|".join("-" * (w + 2) for w in widths) + "|")
+    sampled = next((j for j in rows if j["sample_seed"] is not None), None)
+    if sampled:
+        lines.append(f"mean cost and failures: over a sample of {sampled['environments']} "
+                     f"environments (seed {sampled['sample_seed']}), not all of them")
+    if unfinished:
+        lines.append(f"stopped by the time limit: {unfinished[0]} did not finish"
+                     + (f"; {', '.join(unfinished[1:])} did not start" if unfinished[1:] else ""))
     return "\n".join(lines)
 
 

@@ -62,6 +62,7 @@ class Run:
     reached: bool
     cost: int
     best_response_cost: Optional[int]
+    ending: Optional[str] = None  # how it ended when the task is not done (reason.run_ending)
 
     @property
     def regret(self) -> Optional[int]:
@@ -72,7 +73,8 @@ class Run:
     def to_json(self) -> dict:
         return {"environment": self.environment, "path": list(self.path), "reached": self.reached,
                 "cost": self.cost if self.reached else None,
-                "best_response_cost": self.best_response_cost, "regret": self.regret}
+                "best_response_cost": self.best_response_cost, "regret": self.regret,
+                **({"ending": self.ending} if self.ending else {})}
 
 
 @dataclass(kw_only=True)
@@ -100,6 +102,8 @@ class Solution:
         }
         if self.method == "paper":
             out["claimed_regret"] = json_number(self.claimed_regret)
+            if out["claimed_regret"] is None and self.claimed_regret is not None:
+                out["claim"] = describe_claim(self.claimed_regret)
         out["witness"] = None
         if ev and ev.witness:
             w = ev.witness
@@ -117,9 +121,19 @@ class Solution:
 
 
 def json_number(x: Optional[float]) -> Any:
-    """Integers stay integers; infinities (Algorithm 1 can produce them) become strings."""
-    if x is None:
+    """Integers stay integers; an infinity is no number JSON has, so it is null (the text
+    next to it, e.g. ``describe_claim``, says which)."""
+    if x is None or math.isinf(x):
         return None
-    if math.isinf(x):
-        return "inf" if x > 0 else "-inf"
     return int(x) if float(x).is_integer() else x
+
+
+def describe_claim(claimed: float) -> str:
+    """Algorithm 1's eq. (19) value in words (symreg/explicit/paper.py says what +-inf mean)."""
+    if claimed == -math.inf:
+        return ("Algorithm 1 makes no regret claim: eq. (19) compares the first move with no "
+                "alternative its iterates can finish")
+    if claimed == math.inf:
+        return ("Algorithm 1 claims no bound: its iterates give the first move an unbounded "
+                "worst case (eq. 19 is +inf)")
+    return f"Algorithm 1 claims regret {json_number(claimed)} (eq. 19)"

@@ -8,15 +8,16 @@ from __future__ import annotations
 import difflib
 import random
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from statistics import mean
-from typing import Iterable, Optional
+from typing import Iterable, Iterator, Optional
 
 from .engine import METHODS, Engine, check_method
 from .errors import SymregError
 from .model import DOOR_VALUES, Environment, format_option
 from .parser import Spec
 from .progress import SILENT, Progress
+from .reason import run_ending
 from .result import Run, Solution
 
 ENGINES = ("auto", "symbolic", "search", "explicit")
@@ -129,18 +130,21 @@ def _actual(spec: Spec, env: "str | Environment", solution: Optional[Solution]) 
     return Environment(env, environment_values(spec, env))
 
 
-def sample_environments(spec: Spec, limit: int = 1000, seed: int = 0) -> list[tuple[int, ...]]:
-    """Every environment when there are at most ``limit``, else a seeded sample of ``limit``."""
+def sample_environments(spec: Spec, limit: int = 1000,
+                        seed: int = 0) -> tuple[list[tuple[int, ...]], Optional[int]]:
+    """Every environment when there are at most ``limit``, else a seeded sample of ``limit``;
+    with the seed when it is a sample (None when every environment is there)."""
     world = spec.world
     if world.environment_count <= limit:
-        return list(world.all_environments())
+        return list(world.all_environments()), None
     rng = random.Random(seed)
-    return [tuple(rng.randrange(len(f.domain)) for f in world.facts) for _ in range(limit)]
+    return [tuple(rng.randrange(len(f.domain)) for f in world.facts) for _ in range(limit)], seed
 
 
 @dataclass
 class Comparison:
-    """One row of ``symreg compare``."""
+    """One row of ``symreg compare``; ``sample_seed`` is None when mean cost and failures are
+    over every environment, else the seed of the sample they are over."""
 
     method: str
     solution: Solution
@@ -148,36 +152,45 @@ class Comparison:
     failures: int
     environments: int
     failed_named: list[str]
+    sample_seed: Optional[int] = None
 
     def to_json(self) -> dict:
         s = self.solution.to_json()
         return {"method": self.method, "regret": s["regret"], "worst_case_cost": s["worst_case_cost"],
                 "best_case_cost": s["best_case_cost"], "mean_cost": self.mean_cost,
                 "failures": self.failures, "environments": self.environments,
+                "sample_seed": self.sample_seed,
                 "failed_named_environments": self.failed_named,
                 "claimed_regret": s.get("claimed_regret"), "seconds": s["seconds"]}
 
 
 def compare(spec: Spec, methods: Iterable[str] = METHODS, engine="auto",
             backend: str = "cudd", limit: int = 1000, seed: int = 0) -> list[Comparison]:
-    """Every method on one spec: exact regret, costs over (a sample of) all environments."""
+    """Every method on one spec: exact regret, costs over every environment or a seeded
+    sample of ``limit`` of them."""
+    return list(compare_rows(spec, methods, engine, backend, limit, seed))
+
+
+def compare_rows(spec: Spec, methods: Iterable[str] = METHODS, engine="auto",
+                 backend: str = "cudd", limit: int = 1000,
+                 seed: int = 0) -> Iterator[Comparison]:
+    """``compare`` one row at a time, so that a caller stopped by a time limit keeps the
+    rows that finished."""
     eng = _engine(spec, engine, backend)
-    worlds = sample_environments(spec, limit, seed)
-    rows = []
+    worlds, sample_seed = sample_environments(spec, limit, seed)
     for method in methods:
-        solution = eng.solve(method)
+        solution = solve(spec, method, eng)
         if solution.strategy is None:
-            rows.append(Comparison(method, solution, None, 0, len(worlds), []))
+            yield Comparison(method, solution, None, 0, len(worlds), [], sample_seed)
             continue
         start = time.perf_counter()
         runs = [eng.run(solution.strategy, w) for w in worlds]
         named = [eng.run(solution.strategy, e.values, e.name) for e in spec.world.environments]
         costs = [r.cost for r in runs if r.reached]
-        rows.append(Comparison(method, solution, round(mean(costs), 3) if costs else None,
-                               sum(not r.reached for r in runs), len(worlds),
-                               [r.environment for r in named if not r.reached]))
         solution.stats["simulate_seconds"] = round(time.perf_counter() - start, 4)
-    return rows
+        yield Comparison(method, solution, round(mean(costs), 3) if costs else None,
+                         sum(not r.reached for r in runs), len(worlds),
+                         [r.environment for r in named if not r.reached], sample_seed)
 
 
 def simulate(spec: Spec, env: "str | Environment", method: str = "exact", engine="auto",
@@ -189,7 +202,8 @@ def simulate(spec: Spec, env: "str | Environment", method: str = "exact", engine
     if solution.strategy is None:
         return solution, None
     actual = _actual(spec, env, solution)
-    return solution, eng.run(solution.strategy, actual.values, actual.name)
+    return solution, _ended(spec, eng.run(solution.strategy, actual.values, actual.name),
+                            actual.values)
 
 
 def simulate_strategy_file(spec: Spec, env: "str | Environment", path: str, engine="auto",
@@ -201,4 +215,12 @@ def simulate_strategy_file(spec: Spec, env: "str | Environment", path: str, engi
     actual = _actual(spec, env, None)
     trail, done, cost = execute(Controller(file, backend), spec.world, actual.values)
     best = _engine(spec, engine, backend).best_response_cost(actual.values)
-    return Run(actual.name, tuple(trail), done, cost, best)
+    return _ended(spec, Run(actual.name, tuple(trail), done, cost, best), actual.values)
+
+
+def _ended(spec: Spec, run: Run, actual: tuple[int, ...]) -> Run:
+    """The run, with how it ended when the task is not done (one verdict for a solved and a
+    saved strategy)."""
+    if run.reached:
+        return run
+    return replace(run, ending=run_ending(spec.world, spec.automaton, run.path, actual))

@@ -309,6 +309,11 @@ class ControllerError(SymregError):
     """An observation that contradicts what the controller knows, or a misuse."""
 
 
+class StrategyStuck(ControllerError):
+    """The strategy has no move where the task is not done: a method that does not guarantee
+    the task (``optimistic``) may leave the robot there."""
+
+
 class Controller:
     """Runs a strategy file on a robot: ``observe`` what is seen, ask ``next`` where to go.
 
@@ -384,8 +389,8 @@ class Controller:
                                       tuple(self.knowledge))
         u = self.bdd.let(here, self.moves)
         if u == self.bdd.false:
-            raise ControllerError(f"the strategy has no move in {self.region!r} with this "
-                                  "knowledge (is the world the strategy's?)")
+            raise StrategyStuck(f"the strategy is stuck in {self.region!r}: it has no move "
+                                "there with this knowledge")
         pick = self.bdd.pick(u, care_vars=list(self.layout.xp))
         self.expected = self.regions[self.layout.decode_next(pick)]
         return self.expected
@@ -404,7 +409,10 @@ def execute(controller: Controller, world: World, actual: tuple[int, ...]) -> tu
         if state in visited:
             break
         visited.add(state)
-        target = controller.next()
+        try:
+            target = controller.next()
+        except StrategyStuck:
+            break
         edge = next((e for e in world.out_edges[region] if e.target == target), None)
         if edge is None or not world.exists(edge, actual):
             break

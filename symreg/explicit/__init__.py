@@ -7,12 +7,11 @@ worlds; its cost grows with the number of knowledge sets, so it is not meant to 
 from __future__ import annotations
 
 import time
-from itertools import islice
 from typing import Optional
 
 from ..engine import Method, check_method, relation_by_play
-from ..model import CLOSED
 from ..parser import Spec
+from ..reason import unwinnable_reason
 from ..result import Run, Solution
 from .arena import Arena, Vertex
 from .evaluate import BestResponse, best_response_cost, evaluate, simulate
@@ -84,37 +83,4 @@ class ExplicitEngine:
         return best_response_cost(self.arena, actual)
 
     def unwinnable_reason(self) -> str:
-        """An environment where the task cannot be done at all, else how each first move loses."""
-        world, arena = self.world, self.arena
-        closed = tuple(CLOSED if f.kind == "door" else 0 for f in world.facts)
-        for actual in [closed, *islice(world.all_environments(), 4096)]:
-            if not self._feasible(actual):
-                where = ", ".join(f"{k} {v}" for k, v in world.describe(actual).items())
-                return ("the task cannot be done at all in the environment where "
-                        f"{where or 'nothing is hidden'}")
-        v = next(u for u in arena.initial if u not in arena.winning)
-        parts = []
-        for m in arena.moves[v]:
-            bad = next(u for u in m.outcomes if u not in arena.winning)
-            learnt = {k: val for k, val in world.describe(bad[2]).items()
-                      if k not in world.describe(v[2])}
-            told = ", ".join(f"{k} {val}" for k, val in learnt.items())
-            parts.append(f"after moving to {m.target}" + (f" it can show {told}" if told else "")
-                         + " and then defeat every continuation")
-        if not parts:
-            return f"the robot has no way out of {v[0]}"
-        return "the environment defeats every first move: " + "; ".join(parts)
-
-    def _feasible(self, actual: tuple[int, ...]) -> bool:
-        """Whether some path in this one world does the task (no guarantee needed)."""
-        arena = self.arena
-        todo, seen = [arena.initial_in(actual)], set()
-        while todo:
-            v = todo.pop()
-            if arena.accepting(v):
-                return True
-            if v in seen:
-                continue
-            seen.add(v)
-            todo.extend(arena.outcome_in(m, actual) for m in arena.moves[v])
-        return False
+        return unwinnable_reason(self.world, self.spec.automaton)

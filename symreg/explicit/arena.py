@@ -138,12 +138,6 @@ class Arena:
     def _agrees(v: Vertex, actual: Optional[tuple[int, ...]]) -> bool:
         return actual is None or all(k is None or k == a for k, a in zip(v[2], actual))
 
-    def outcome_in(self, m: Move, actual: tuple[int, ...]) -> Vertex:
-        return next(u for u in m.outcomes if self._agrees(u, actual))
-
-    def initial_in(self, actual: tuple[int, ...]) -> Vertex:
-        return next(v for v in self.initial if self._agrees(v, actual))
-
 
 def canonical(states, value, terminal, moves, index) -> dict:
     """The strategy the symbolic engine extracts from value layers, here from a value table.

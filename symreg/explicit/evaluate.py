@@ -12,6 +12,7 @@ from typing import Callable, Optional
 
 from ..model import Knowledge, compatible
 from ..play import play
+from ..reason import ending
 from ..result import Evaluation, Run, Witness
 from .arena import INF, Arena, Move, Vertex
 
@@ -46,7 +47,7 @@ def evaluate(arena: Arena, best: BestResponse, choose: Choose) -> Evaluation:
         if v in memo:
             return memo[v]
         if v in on_path:
-            return ("fail", f"the strategy loops at {v[0]}")
+            return ("fail", ending(arena.world, v[0], v[2], looped=True))
         if arena.accepting(v):
             b, _ = best(v[2])
             memo[v] = (-b, 0, 0, (v[0],), v[2])
@@ -54,7 +55,7 @@ def evaluate(arena: Arena, best: BestResponse, choose: Choose) -> Evaluation:
         target = choose(v)
         m = move_to(arena, v, target)
         if m is None:
-            reason = (f"the strategy stops in {v[0]} before the task is done" if target is None
+            reason = (ending(arena.world, v[0], v[2], looped=False) if target is None
                       else f"the strategy moves from {v[0]} to {target}, which is not passable")
             memo[v] = ("fail", reason)
             return memo[v]

@@ -7,8 +7,11 @@ strategy it returns is always evaluated exactly elsewhere.
 
 Edge cases the paper leaves open, decided here:
 
-- min over an empty set (a vertex with one move, eq. 8) is +inf, so Reg = aVal - inf = -inf
-  when aVal is finite: with no alternative there is nothing to regret;
+- min over an empty set (a vertex with one move, eq. 8) is +inf: the paper's values live in
+  N u {inf} (eq. 12 gives inf to what is not yet valued), where the least element of the
+  empty set is inf. So Reg = aVal - inf = -inf when aVal is finite, and the same when every
+  alternative's cVal is inf. Inside the iteration this is harmless: eq. (14) at a vertex
+  with one move picks it whatever its Reg;
 - inf - inf (an unbounded worst case against alternatives that are all unbounded) is +inf: an
   unbounded worst case is never preferred;
 - ties in the argmin of eq. (14) keep sigma^(k)(v_a) when it is among the minimisers, else the
@@ -20,6 +23,14 @@ Edge cases the paper leaves open, decided here:
 - non-convergence: the iteration stops at a fixpoint, or when a configuration repeats (an
   oscillation), or after ``max_iterations``; the last sigma is returned with ``converged`` False.
 - eq. (19) at a start whose revelations give several initial vertices: the maximum over them.
+
+What eq. (19) gives when the start has a single exit (or only alternatives its iterates
+value at inf): -inf, by the convention above. That is no regret: eq. (7) subtracts from a
+play's cost the least cost of a winning strategy in the same world, which is never negative,
+so eq. (20)'s "min regret = Reg*(v0, sigma*(v0))" has nothing to equal. symreg reports it as
+*no claim*: ``claimed_regret`` is -inf in Python, null in JSON, and the text says that
+Algorithm 1 makes no regret claim. Likewise +inf (the chosen first move's aVal* is inf: the
+iterates bound no worst case) is "no bound", null in JSON. Only finite values are claims.
 """
 
 from __future__ import annotations

@@ -25,6 +25,7 @@ from ..model import CLOSED, World
 from ..parser import Spec
 from ..play import play
 from ..progress import SILENT, Progress
+from ..reason import unwinnable_reason
 from ..result import Run, Solution
 from ..symbolic import SymbolicStrategy
 from ..symbolic.layers import extract, value_layers
@@ -126,8 +127,7 @@ class SearchEngine:
         limit = sys.getrecursionlimit()
         sys.setrecursionlimit(max(limit, 200_000))
         try:
-            with self.progress.phase(f"{method} strategy (thresholds)"):
-                game = None if method == "optimistic" else self._search(method, stats)
+            game = None if method == "optimistic" else self._search(method, stats)
         finally:
             sys.setrecursionlimit(limit)
         choose = game.choose if game else self._free_space_plan()
@@ -161,8 +161,11 @@ class SearchEngine:
         """The regret game (exact) or the cost game (worst-case) solved from the start."""
         game = Game(self.dist, "regret" if method == "exact" else "cost", self._check_memory)
         thresholds = []
-        stats["value"] = game.value(self.roots, progress=lambda b: (
-            thresholds.append(b), self.progress.layer(b)))
+        bounds = [game.bounds(v) for v in self.roots]   # the value lies between them
+        with self.progress.phase(f"{method} strategy: thresholds between the bounds",
+                                 span=(max(lo for lo, _ in bounds), max(hi for _, hi in bounds))):
+            stats["value"] = game.value(self.roots, progress=lambda b: (
+                thresholds.append(b), self.progress.layer(b)))
         stats.update(tests=game.tests, thresholds=len(thresholds) + 1, vertices=len(game.lo))
         return game
 
@@ -219,11 +222,4 @@ class SearchEngine:
         return int(self.dist.best(closed))
 
     def unwinnable_reason(self) -> str:
-        """Door worlds: the start loses exactly when the world with every door closed has no
-        way to do the task (monotone winning)."""
-        if self.dist is None:
-            return self._symbolic().unwinnable_reason()
-        closed = tuple(CLOSED for _ in self.world.facts)
-        where = ", ".join(f"{a} {b}" for a, b in self.world.describe(closed).items())
-        return ("the task cannot be done at all in the environment where "
-                f"{where or 'nothing is hidden'}")
+        return unwinnable_reason(self.world, self.dfa)

@@ -12,6 +12,7 @@ from __future__ import annotations
 from typing import Callable, Optional
 
 from ..model import OPEN, CLOSED
+from ..reason import ending
 from ..result import Evaluation, Witness
 from .bounds import Distances
 from .game import Key, outcomes
@@ -42,15 +43,13 @@ def evaluate(dist: Distances, choose: Callable[[Key], int], roots: list[Key],
                 edge = next(((w, door) for u, w, door in dist.out[x] if u == t
                              and (door < 0 or (opened >> door) & 1)), None)
                 if edge is None:
-                    reason = ("stops" if t < 0 else
-                              f"moves to {world.region_names[t]}, which is not passable,")
-                    return _failure(f"the strategy {reason} in {world.region_names[x]} "
-                                    f"before the task is done", dist, v)
+                    if t < 0:
+                        return _failure(dist, v, looped=False)
+                    return _failure(dist, v, passing=world.region_names[t])
                 outs = outcomes(dist.seen[t] & ~known, known, opened, t * nq + dist.step[q][t])
                 for u in outs:
                     if u in children:
-                        return _failure(f"the strategy loops back to {world.region_names[x]}",
-                                        dist, u)
+                        return _failure(dist, u, looped=True)
                 children[v] = (edge[0], outs)
                 if len(children) + len(value) > budget:
                     return None
@@ -79,11 +78,15 @@ def _witness(dist: Distances, value: dict, v: Key) -> Witness:
     return Witness.of(world, env, path, cost, int(dist.best(known & ~opened)))
 
 
-def _failure(text: str, dist: Distances, v: Key) -> Evaluation:
+def _failure(dist: Distances, v: Key, looped: bool = False,
+             passing: Optional[str] = None) -> Evaluation:
+    """Where the strategy leaves the robot (``reason.ending``), or the passage it names that
+    is not there."""
     world = dist.world
-    facts = ", ".join(f"{a} {b}" for a, b in world.describe(knowledge(v, len(world.facts))).items())
-    where = f"when {facts}" if facts else "with nothing revealed"
-    return Evaluation(False, None, None, None, None, f"{text} ({where})")
+    region, k = world.region_names[v[0] // dist.nq], knowledge(v, len(world.facts))
+    text = ending(world, region, k, looped) if passing is None else (
+        f"the strategy moves from {region} to {passing}, which is not passable")
+    return Evaluation(False, None, None, None, None, text)
 
 
 def knowledge(v: Key, facts: int) -> tuple:

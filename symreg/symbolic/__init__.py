@@ -4,14 +4,13 @@ enumerating the arena or the environments."""
 from __future__ import annotations
 
 import time
-from itertools import islice
 from typing import Optional
 
 from ..engine import Method, check_method, relation_by_play
-from ..model import CLOSED
 from ..parser import Spec
 from ..play import play
 from ..progress import SILENT, Progress
+from ..reason import unwinnable_reason
 from ..result import Evaluation, Run, Solution
 from .arena import SymbolicArena
 from .backend import Backend
@@ -41,6 +40,10 @@ class SymbolicStrategy:
         return relation_by_play(self, enc.world, enc.automaton, enc)
 
 
+SYNTHESIS = {"exact": "regret layers", "worst-case": "cost layers",
+             "optimistic": "cost layers with unknown doors open", "paper": "Algorithm 1"}
+
+
 class SymbolicEngine:
     name = "symbolic"
 
@@ -50,6 +53,8 @@ class SymbolicEngine:
         self.spec, self.world, self.dfa = spec, spec.world, spec.automaton
         self.bdd = Backend(backend, max_memory=max_memory, reorder=reorder)
         self.progress = progress
+        if progress.enabled:
+            progress.nodes = self.bdd.node_count
         with self.bdd.guard():
             self.enc = Encoding(self.world, self.dfa, self.bdd)
             self.arena = SymbolicArena(self.enc)
@@ -57,15 +62,14 @@ class SymbolicEngine:
             self.q0 = self.dfa.step(self.dfa.initial, world.labels(world.start))
             self.initial = enc.initial
             t1 = time.perf_counter()
-            with progress.phase("winning region"):
-                self.winning = attractor(self.arena, enc.accepting)
+            with progress.phase("winning region: attractor", unit="rounds"):
+                self.winning = attractor(self.arena, enc.accepting, progress=progress.round)
             self.winnable = (self.initial & ~self.winning) == self.bdd.false
             t2 = time.perf_counter()
             self.best = None
             if self.winnable:
-                with progress.phase("best response B(K)"):
-                    self.best = best_response(self.arena, self.winning, self.initial,
-                                              self.start_vertex())
+                self.best = best_response(self.arena, self.winning, self.initial,
+                                          self.start_vertex(), progress)
             t3 = time.perf_counter()
         self.phases = {"encode": t1 - t0, "winning": t2 - t1, "best_response": t3 - t2}
 
@@ -90,12 +94,12 @@ class SymbolicEngine:
             return Solution(world=self.world.name, method=method, engine=self.name,
                             winnable=False, reason=self.unwinnable_reason(),
                             seconds=sum(self.phases.values()), stats=self._stats({}))
-        with self.progress.phase(f"{method} strategy"):
+        unit = "iterations" if method == "paper" else "layers"
+        with self.progress.phase(f"{method} strategy: {SYNTHESIS[method]}", unit=unit):
             relation, claimed, extra = self._synthesize(method)
         t1 = time.perf_counter()
         strategy = SymbolicStrategy(self.enc, relation)
-        with self.progress.phase("exact evaluation"):
-            evaluation = self.evaluate(strategy)
+        evaluation = self.evaluate(strategy)
         t2 = time.perf_counter()
         phases = dict(self.phases, synthesis=t1 - start, evaluation=t2 - t1)
         return Solution(world=self.world.name, method=method, engine=self.name, winnable=True,
@@ -119,7 +123,7 @@ class SymbolicEngine:
             relation &= self.bdd.exist(list(self.enc.layout.qp), self.arena.every_move)
             return relation, None, {"layers": len(layers.values)}
         if method == "paper":
-            result = algorithm1(self.arena, self.initial)
+            result = algorithm1(self.arena, self.initial, progress=self.progress.round)
             return result.relation, result.claimed_regret, {
                 "iterations": result.iterations, "converged": result.converged,
                 "layers": result.layers}
@@ -152,16 +156,4 @@ class SymbolicEngine:
         return self.best.value_of(self.enc.knowledge(actual))
 
     def unwinnable_reason(self) -> str:
-        """An environment where the task cannot be done at all (all doors closed, first), else
-        how the environment defeats the start."""
-        world = self.world
-        closed = tuple(CLOSED if f.kind == "door" else 0 for f in world.facts)
-        reach = value_layers(self.arena, lambda c: self.enc.accepting, [0], reveal="none")
-        for actual in [closed, *islice(world.all_environments(), 256)]:
-            point = self.start_vertex() & self.enc.knowledge(actual)
-            if (point & reach.final) == self.bdd.false:
-                where = ", ".join(f"{a} {b}" for a, b in world.describe(actual).items())
-                return ("the task cannot be done at all in the environment where "
-                        f"{where or 'nothing is hidden'}")
-        return ("the environment can defeat every strategy from the start: some world keeps "
-                "every first move outside the winning region")
+        return unwinnable_reason(self.world, self.dfa)

@@ -102,9 +102,9 @@ class SymbolicArena:
             u |= m
         return u
 
-    def reachable(self, initial, strategy=None):
+    def reachable(self, initial, strategy=None, progress=None):
         """The agent vertices reachable from ``initial``: the arena's reachable part, or the
-        part a strategy S(x, q, K, x') visits."""
+        part a strategy S(x, q, K, x') visits; ``progress()`` after each round."""
         every = self.every_move if strategy is None else self.every_move & strategy
         z = initial
         while True:
@@ -112,6 +112,8 @@ class SymbolicArena:
             if z2 == z:
                 return z
             z = z2
+            if progress:
+                progress()
 
     def target(self, z, reveal: str):
         """z seen from the mover: revealed as ``reveal`` says, then renamed to (x', q', K).

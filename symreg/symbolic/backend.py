@@ -131,6 +131,10 @@ class Backend:
     def count(self, u, nvars: int) -> int:
         return int(self.manager.count(u, nvars))
 
+    def node_count(self) -> int:
+        """The nodes alive now (for progress bars)."""
+        return len(self.manager)
+
     def peak_nodes(self) -> int:
         """CUDD's peak node count; dd.autoref keeps no statistics, so its current node count."""
         if self.name == "autoref":

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..progress import SILENT, Progress
 from .arena import SymbolicArena
 from .layers import Layers, value_layers
 
@@ -41,22 +42,28 @@ class BestResponse:
         return self.layers.values
 
 
-def best_response(arena: SymbolicArena, winning, initial, start) -> BestResponse:
+def best_response(arena: SymbolicArena, winning, initial, start,
+                  progress: Progress = SILENT) -> BestResponse:
     """``initial``: the start's vertices after its revelations; ``start``: the start region
     and task stage whatever the knowledge."""
     enc = arena.enc
     if all(f.kind == "door" for f in enc.world.facts):
-        fast = _fixed_world(arena, arena.optimistic_moves, start)
-        up = _fixed_world(arena, _winning_where_standing(arena, winning), start)
+        with progress.phase("B(K): lower bound, distances with unknown doors open"):
+            fast = _fixed_world(arena, arena.optimistic_moves, start, progress.layer)
+        with progress.phase("B(K): upper bound, distances through moves that win"):
+            up = _fixed_world(arena, _winning_where_standing(arena, winning), start,
+                              progress.layer)
         if fast.values == up.values and all(a == b for a, b in zip(fast.sets, up.sets)):
             return BestResponse(fast, "fact3")
-    return BestResponse(_forward(arena, winning, initial), "forward")
+    with progress.phase("B(K): forward layers over the knowledge gathered"):
+        return BestResponse(_forward(arena, winning, initial, progress.layer), "forward")
 
 
-def _fixed_world(arena: SymbolicArena, moves, start) -> Layers:
+def _fixed_world(arena: SymbolicArena, moves, start, progress=None) -> Layers:
     """Shortest distance from the start to acceptance with K a static parameter."""
     enc = arena.enc
-    dist = value_layers(arena, lambda c: enc.accepting, [0], reveal="none", moves=moves)
+    dist = value_layers(arena, lambda c: enc.accepting, [0], reveal="none", moves=moves,
+                        progress=progress)
     over_k = Layers(false=enc.bdd.false)
     previous = enc.bdd.false
     for c, d in zip(dist.values, dist.sets):
@@ -97,12 +104,12 @@ def _winning_where_standing(arena: SymbolicArena, winning) -> dict:
     return result
 
 
-def _forward(arena: SymbolicArena, winning, initial) -> Layers:
+def _forward(arena: SymbolicArena, winning, initial, progress=None) -> Layers:
     enc, bdd = arena.enc, arena.enc.bdd
     moves = {w: arena.into(winning, w, "all") for w in arena.moves}  # winning moves only
     seed = initial & winning
     reached = value_layers(arena, lambda c: seed, [0], moves=moves,
-                           step=lambda z, w: arena.post(z, moves[w]))
+                           step=lambda z, w: arena.post(z, moves[w]), progress=progress)
     result = Layers(false=bdd.false)
     previous = bdd.false
     for c, f in zip(reached.values, reached.sets):

@@ -9,22 +9,32 @@ play keeps the value at every reveal; a failing strategy is followed where it fa
 from __future__ import annotations
 
 from ..model import Knowledge
+from ..reason import ending
 from ..result import Evaluation, Witness
 from .layers import Layers, value_layers
 
 
 def evaluate(engine, strategy) -> Evaluation:
-    arena, enc, initial = engine.arena, engine.enc, engine.initial
-    visited = arena.reachable(initial, strategy.moves)
+    """The progress bars of the worst and best case run over known ranges: a play costs at
+    most its regret plus its world's B, and the best case is at most the worst."""
+    arena, enc, initial, progress = engine.arena, engine.enc, engine.initial, engine.progress
+    with progress.phase("evaluation: the strategy's vertices", unit="rounds"):
+        visited = arena.reachable(initial, strategy.moves, progress=progress.round)
     moves = {w: m & strategy.moves & visited for w, m in arena.moves.items()}
     terminal, values = engine.regret_terminal()
-    regret = value_layers(arena, lambda c: terminal(c) & visited, values, moves=moves,
-                          stop=initial)
+    with progress.phase("evaluation: regret layers"):
+        regret = value_layers(arena, lambda c: terminal(c) & visited, values, moves=moves,
+                              stop=initial, progress=progress.layer)
     if (initial & ~regret.final) != enc.bdd.false:
         return Evaluation(False, None, None, None, None, _failure(engine, strategy, regret.final))
     accepting = enc.accepting & visited
-    worst = value_layers(arena, lambda c: accepting, [0], moves=moves, stop=initial)
-    best = value_layers(arena, lambda c: accepting, [0], reveal="some", moves=moves, stop=initial)
+    with progress.phase("evaluation: worst case",
+                        span=(0, regret.values[-1] + max(engine.best.values))):
+        worst = value_layers(arena, lambda c: accepting, [0], moves=moves, stop=initial,
+                             progress=progress.layer)
+    with progress.phase("evaluation: best case", span=(0, worst.values[-1])):
+        best = value_layers(arena, lambda c: accepting, [0], reveal="some", moves=moves,
+                            stop=initial, progress=progress.layer)
     best_case = min(best.value_of(enc.knowledge(k) & engine.start_vertex())
                     for k in _initial_knowledges(engine))
     return Evaluation(True, regret.values[-1], worst.values[-1], best_case,
@@ -80,21 +90,14 @@ def _failure(engine, strategy, safe) -> str:
     world, dfa, enc = engine.world, engine.dfa, engine.enc
     v = next((world.start, engine.q0, k) for k in _initial_knowledges(engine)
              if (enc.vertex(world.start, engine.q0, k) & ~safe) != enc.bdd.false)
-    seen, path = {v}, [v[0]]
+    seen = {v}
     while True:
         target = strategy.choose(v)
         if target is None:
-            return (f"the strategy stops in {v[0]} before the task is done "
-                    f"({_where(world, v[2])})")
+            return ending(world, v[0], v[2], looped=False)
         q2 = dfa.step(v[1], world.labels(target))
         v = next((target, q2, k) for k in world.reveal(v[2], target)
                  if (enc.vertex(target, q2, k) & ~safe) != enc.bdd.false)
-        path.append(target)
         if v in seen:
-            return f"the strategy loops: {' '.join(path)} ({_where(world, v[2])})"
+            return ending(world, v[0], v[2], looped=True)
         seen.add(v)
-
-
-def _where(world, k: Knowledge) -> str:
-    facts = ", ".join(f"{a} {b}" for a, b in world.describe(k).items())
-    return f"when {facts}" if facts else "with nothing revealed"

@@ -111,9 +111,10 @@ def value_layers(arena: SymbolicArena, terminal: Callable, terminal_values: list
     return layers
 
 
-def attractor(arena: SymbolicArena, target, reveal: str = "all"):
+def attractor(arena: SymbolicArena, target, reveal: str = "all", progress=None):
     """mu Z. target | Pre(Z) over the moves of every cost at once: the winning region when
-    reveal is "all" (costs do not matter here, so one relation and one reveal per round)."""
+    reveal is "all" (costs do not matter here, so one relation and one reveal per round);
+    ``progress()`` after each round."""
     every = {0: arena.every_move}
     z = target
     while True:
@@ -121,6 +122,8 @@ def attractor(arena: SymbolicArena, target, reveal: str = "all"):
         if z2 == z:
             return z
         z = z2
+        if progress:
+            progress()
 
 
 def extract(arena: SymbolicArena, layers: Layers, reveal: str = "all", moves=None):

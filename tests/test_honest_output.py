@@ -1,0 +1,96 @@
+"""What the commands say when there is no strategy, when a strategy gets stuck, when costs
+are sampled and when the time limit stops ``compare`` (issue 13, items 7, 8, 9, 13)."""
+
+from __future__ import annotations
+
+import json
+
+import symreg.solve
+from symreg.errors import ResourceLimit
+from symreg.generate import city
+from symreg.printer import to_srg
+
+TRAP = """
+region s
+region room
+region goal : a
+start s
+edge s -> room cost 1
+door d : room -> goal cost 1
+edge s -> goal cost 10
+task "F a"
+environment shut { d closed }
+"""
+
+IMPOSSIBLE = """
+region s
+region room
+region goal : a
+start s
+edge s -> room cost 1
+door d : room -> goal cost 1
+task "F a"
+"""
+
+
+def test_stuck_optimistic_strategy_has_one_verdict(cli, srg_file, tmp_path):
+    spec = srg_file(TRAP)
+    solved = cli("simulate", spec, "--env", "shut", "--method", "optimistic")
+    strategy = tmp_path / "optimistic.json"
+    assert cli("solve", spec, "--method", "optimistic", "-o", strategy).code == 0
+    saved = cli("simulate", spec, "--env", "shut", "--strategy", strategy)
+    verdict = ("environment shut: path s room: the strategy is stuck in room knowing d "
+               "closed: the task is not done\n")
+    assert (solved.code, solved.out) == (saved.code, saved.out) == (0, verdict)
+    as_json = [json.loads(cli("simulate", spec, "--env", "shut", *how, "--json").out)
+               for how in (("--method", "optimistic"), ("--strategy", strategy))]
+    assert as_json[0] == as_json[1] and as_json[0]["ending"] in verdict
+    dot = cli("export", strategy, "--format", "dot").out
+    assert "optimistic strategy, does not guarantee the task" in dot and "None" not in dot
+
+
+def test_compare_on_an_impossible_world_gives_solves_reason(cli, srg_file):
+    spec = srg_file(IMPOSSIBLE)
+    solved = cli("solve", spec)
+    compared = cli("compare", spec)
+    reason = "the task cannot be done at all in any environment where d is closed"
+    assert solved.code == compared.code == 1
+    assert solved.out.endswith(f"no strategy guarantees the task: {reason}\n")
+    assert compared.out == f"world spec: no strategy guarantees the task: {reason}\n"
+    as_json = cli("compare", spec, "--json")
+    assert as_json.code == 1
+    assert json.loads(as_json.out) == {"world": "spec", "winnable": False, "reason": reason}
+    assert json.loads(cli("solve", spec, "--json").out)["reason"] == reason
+
+
+def test_compare_says_when_costs_are_a_sample(cli, srg_file):
+    many = srg_file(to_srg(city(5, 11, 0)), "many.srg")      # 2^11 environments
+    out = cli("compare", many, "--methods", "exact")
+    assert out.code == 0 and out.out.count("\n| exact") == 1
+    assert "over a sample of 1000 environments (seed 0), not all of them" in out.out
+    row, = json.loads(cli("compare", many, "--methods", "exact", "--json").out)
+    assert (row["environments"], row["sample_seed"]) == (1000, 0)
+    few = srg_file(to_srg(city(3, 4, 0)), "few.srg")          # 2^4 environments
+    out = cli("compare", few, "--methods", "worst-case,exact")
+    assert "sample" not in out.out and "| 0/16 " in out.out
+    assert out.out.index("| worst-case") < out.out.index("| exact")
+
+
+def test_compare_keeps_the_rows_that_finished(cli, srg_file, monkeypatch):
+    solve = symreg.solve.solve
+
+    def paper_runs_out_of_time(spec, method, engine):
+        if method == "paper":
+            raise ResourceLimit("the time limit of 9 s was reached")
+        return solve(spec, method, engine)
+
+    monkeypatch.setattr(symreg.solve, "solve", paper_runs_out_of_time)
+    out = cli("compare", srg_file(TRAP), "--methods", "exact,paper,worst-case")
+    assert out.code == 2 and out.err == "the time limit of 9 s was reached\n"
+    lines = out.out.splitlines()
+    assert lines[2].startswith("| exact ") and lines[2].split("|")[2].strip() == "0"
+    assert lines[3].split("|")[1:3] == [" paper      ", " time limit "]
+    assert lines[4].split("|")[1:3] == [" worst-case ", " not run    "]
+    assert lines[5] == "stopped by the time limit: paper did not finish; worst-case did not start"
+    as_json = json.loads(cli("compare", srg_file(TRAP), "--methods", "exact,paper", "--json").out)
+    assert as_json[1] == {"method": "paper", "finished": False}
