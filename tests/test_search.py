@@ -128,12 +128,16 @@ def test_engines_and_strategies_implement_the_protocols(engine):
     assert isinstance(e.solve("exact").strategy, Strategy)
 
 
+@pytest.mark.parametrize("way", ["bounded", "symbolic"])
 @pytest.mark.parametrize("seed", range(30))
-def test_symbolic_evaluation_of_the_search_strategy(seed, monkeypatch):
-    """Past its vertex budget the strategy (proving moves, else the symbolic sure-edge plan)
-    is evaluated on BDDs: the same optimum, and values the explicit engine confirms."""
+def test_evaluation_of_large_search_strategies(seed, way, monkeypatch):
+    """Past its vertex budget the search's strategy is evaluated by bounded searches over its
+    plays (regret, witness, best and worst case), or on BDDs (the proving moves, else the
+    symbolic sure-edge plan): the optimum, and values the explicit engine confirms."""
     import symreg.search
-    monkeypatch.setattr(symreg.search, "EVALUATION_BUDGET", 0)
+    monkeypatch.setattr(symreg.search, "evaluate", lambda *args: None)
+    if way == "symbolic":
+        monkeypatch.setattr(symreg.search, "bounded_evaluation", lambda *args: None)
     world = shortcut_world(random.Random(seed), max_regions=6, max_doors=4)
     spec = parse(to_srg(world), "<random>")
     explicit, search = ExplicitEngine(spec), SearchEngine(spec)
@@ -141,8 +145,9 @@ def test_symbolic_evaluation_of_the_search_strategy(seed, monkeypatch):
         return
     for method in ("exact", "worst-case"):
         got, ref = search.solve(method), explicit.solve(method)
-        assert got.stats["evaluation"] == "symbolic"
+        assert got.stats["evaluation"] == (way if method == "exact" else "symbolic")
         again = evaluate(explicit.arena, explicit.best, got.strategy.choose)
         assert values(again) == values(got.evaluation), (method, to_srg(world))
         key = "regret" if method == "exact" else "worst_case_cost"
         assert getattr(got.evaluation, key) == getattr(ref.evaluation, key)
+        check_witness(search, got)

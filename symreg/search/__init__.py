@@ -30,6 +30,7 @@ from ..result import Run, Solution
 from ..symbolic import SymbolicStrategy
 from ..symbolic.layers import extract, value_layers
 from .bounds import INF, Distances
+from .bounded import bounded_evaluation
 from .evaluate import evaluate, key_of, knowledge
 from .game import Game, Key
 
@@ -128,21 +129,15 @@ class SearchEngine:
         sys.setrecursionlimit(max(limit, 200_000))
         try:
             game = None if method == "optimistic" else self._search(method, stats)
+            choose = game.choose if game else self._free_space_plan()
+            t1 = time.perf_counter()
+            with self.progress.phase("exact evaluation"):
+                strategy, evaluation = self._evaluate(game, choose, stats)
         finally:
             sys.setrecursionlimit(limit)
-        choose = game.choose if game else self._free_space_plan()
-        t1 = time.perf_counter()
-        with self.progress.phase("exact evaluation"):
-            evaluation = evaluate(self.dist, choose, self.roots,
-                                  EVALUATION_BUDGET // len(self.dist.back))
-            if evaluation is not None:
-                strategy, stats["evaluation"] = SearchStrategy(self.dist, choose), "search"
-            elif game is None:
-                return self._delegate(method, "the free-space plan visits too many knowledge "
-                                      "states to evaluate them one by one")
-            else:
-                strategy, stats["evaluation"] = self._as_bdd(game), "symbolic"
-                evaluation = self._symbolic().evaluate(strategy)
+        if evaluation is None:
+            return self._delegate(method, "the free-space plan visits too many knowledge "
+                                  "states to evaluate them one by one")
         t2 = time.perf_counter()
         if method == "exact" and evaluation.regret != stats["value"]:
             raise AssertionError(f"search value {stats['value']} but strategy regret "
@@ -151,6 +146,25 @@ class SearchEngine:
         return Solution(world=self.world.name, method=method, engine=self.name, winnable=True,
                         evaluation=evaluation, strategy=strategy,
                         seconds=sum(phases.values()), stats=self._stats(dict(stats, phases=phases)))
+
+    def _evaluate(self, game: Optional[Game], choose, stats: dict):
+        """(strategy, its exact evaluation): vertex by vertex within the budget, else by the
+        bounded searches over its plays, else on BDDs (``stats["evaluation"]`` says which);
+        (None, None) for a free-space plan too large to value vertex by vertex."""
+        budget = EVALUATION_BUDGET // len(self.dist.back)
+        evaluation = evaluate(self.dist, choose, self.roots, budget)
+        if evaluation is not None:
+            stats["evaluation"] = "search"
+            return SearchStrategy(self.dist, choose), evaluation
+        if game is None:
+            return None, None
+        if not game.cost_game:
+            evaluation = bounded_evaluation(game, self.roots, stats["value"], budget)
+            if evaluation is not None:
+                stats["evaluation"] = "bounded"
+                return SearchStrategy(self.dist, choose), evaluation
+        strategy, stats["evaluation"] = self._as_bdd(game), "symbolic"
+        return strategy, self._symbolic().evaluate(strategy)
 
     def _delegate(self, method: Method, reason: str) -> Solution:
         solution = self._symbolic().solve(method)

@@ -66,15 +66,21 @@ def evaluate(dist: Distances, choose: Callable[[Key], int], roots: list[Key],
 
 
 def _witness(dist: Distances, value: dict, v: Key) -> Witness:
-    world = dist.world
-    path, cost = [world.region_names[v[0] // dist.nq]], 0
+    keys, cost = [v], 0
     while value[v][3] is not None:
         cost += value[v][4]
         v = value[v][3]
-        path.append(world.region_names[v[0] // dist.nq])
-    _, known, opened = v
+        keys.append(v)
+    return witness_of(dist, keys, cost)
+
+
+def witness_of(dist: Distances, keys: list[Key], cost: int) -> Witness:
+    """The witness of a play (its vertices and cost) in T_opt of the knowledge it ends with."""
+    world = dist.world
+    _, known, opened = keys[-1]
     env = tuple(OPEN if (opened >> f) & 1 or not (known >> f) & 1 else CLOSED
                 for f in range(len(world.facts)))
+    path = tuple(world.region_names[v[0] // dist.nq] for v in keys)
     return Witness.of(world, env, path, cost, int(dist.best(known & ~opened)))
 
 
