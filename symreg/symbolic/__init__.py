@@ -131,7 +131,7 @@ class SymbolicEngine:
 
     def _stats(self, extra: dict) -> dict:
         stats = {"b_method": self.best.method if self.best else None,
-                 "bdd_nodes": self.bdd.peak_nodes(), "backend": self.bdd.name}
+                 "bdd_nodes": self.bdd.reported_nodes(), "backend": self.bdd.name}
         stats.update(extra)
         if "phases" in stats:
             stats["phases"] = {k: round(v, 4) for k, v in stats["phases"].items()}

@@ -12,12 +12,42 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Callable, Literal, Optional, get_args
 
 from .encoding import Encoding
 
+RevealMode = Literal["all", "some", "none"]
+"""How the environment's answer is quantified when the robot arrives: "all" every way the
+facts seen there may be revealed (antagonistic), "some" one way (cooperative), "none" not at
+all (K is a static parameter: planning in a fixed world)."""
+
+
+def check_reveal(reveal: str) -> RevealMode:
+    """``reveal`` itself, refused when it is not a RevealMode (a typo must not mean "none")."""
+    if reveal not in get_args(RevealMode):
+        raise ValueError(f"unknown reveal mode {reveal!r}; choose one of "
+                         f"{', '.join(get_args(RevealMode))}")
+    return reveal
+
+
+def least_fixpoint(start, step: Callable, progress: Optional[Callable] = None
+                   ) -> tuple[object, list]:
+    """mu Z. start | step(Z), and what each iterate added: ``[start, new_1, ...]``, where
+    new_j = step(Z_{j-1}) minus Z_{j-1} (for a predecessor step: the vertices with a move into
+    iterate j - 1, their attractor rank). ``progress()`` after each round that added some."""
+    z, zold, added = start, None, [start]
+    while z != zold:
+        zold = z
+        z = zold | step(zold)
+        if z != zold:
+            added.append(z & ~zold)
+            if progress:
+                progress()
+    return z, added
+
 
 @dataclass(frozen=True)
-class Reveal:
+class FactReveal:
     """One hidden fact as the arena sees it: where it is revealed, its bits, its valid codes."""
 
     where: object        # BDD over x: the regions that reveal the fact
@@ -58,7 +88,7 @@ class SymbolicArena:
             where = bdd.false
             for r in fact.revealed_at:
                 where |= enc.region(r)
-            self.reveals.append(Reveal(where, where & ~bdd.var(L.known[f]), L.known[f],
+            self.reveals.append(FactReveal(where, where & ~bdd.var(L.known[f]), L.known[f],
                                        list(L.value[f]), enc.below(L.value[f], len(fact.domain))))
 
     def reveal_all(self, z):
@@ -106,27 +136,24 @@ class SymbolicArena:
         """The agent vertices reachable from ``initial``: the arena's reachable part, or the
         part a strategy S(x, q, K, x') visits; ``progress()`` after each round."""
         every = self.every_move if strategy is None else self.every_move & strategy
-        z = initial
-        while True:
-            z2 = z | self.post(z, every)
-            if z2 == z:
-                return z
-            z = z2
-            if progress:
-                progress()
+        return least_fixpoint(initial, lambda z: self.post(z, every), progress)[0]
 
-    def target(self, z, reveal: str):
-        """z seen from the mover: revealed as ``reveal`` says, then renamed to (x', q', K).
-        "all": every outcome in z (antagonistic); "some": one outcome (cooperative);
-        "none": K is a static parameter (planning in a fixed world)."""
-        if reveal == "all":
+    def target(self, z, reveal: RevealMode):
+        """z seen from the mover: revealed as ``reveal`` says, then renamed to (x', q', K)."""
+        if check_reveal(reveal) == "all":
             z = self.reveal_all(z)
         elif reveal == "some":
             z = self.reveal_some(z)
         return self.enc.prime(z)
 
-    def pre(self, z, w: int, reveal: str = "all", moves=None):
-        """Non-accepting (x, q, K) with a cost-w move into z (CPre_w when reveal is "all")."""
+    def pre(self, z, w: int, reveal: RevealMode = "all", moves=None):
+        """The predecessor through the cost-w moves, with this quantifier order:
+
+            Pre_w(Z) = {(x, q, K) not accepting : exists x', q'. Move_w(x, q, K, x', q')
+                        and Q values of the facts revealed at x'. Z(x', q', K after them)}
+
+        where Q is "forall" for reveal "all" (CPre_w: the environment answers), "exists" for
+        "some" (it cooperates) and absent for "none" (K unchanged: a fixed world)."""
         return self.pre_of_target(self.target(z, reveal), w, moves)
 
     def pre_of_target(self, target, w: int, moves=None):
@@ -137,7 +164,7 @@ class SymbolicArena:
         u = self.enc.bdd.and_exists(moves[w], target, self.enc.next_vars)
         return u & self.not_accepting
 
-    def into(self, z, w: int, reveal: str = "all", moves=None):
+    def into(self, z, w: int, reveal: RevealMode = "all", moves=None):
         """The cost-w moves (x, q, K, x', q') into z themselves, for strategy extraction."""
         return self.into_target(self.target(z, reveal), w, moves)
 
@@ -147,6 +174,12 @@ class SymbolicArena:
         if w not in moves:
             return self.enc.bdd.false
         return moves[w] & target & self.not_accepting
+
+    @cached_property
+    def current_vars(self) -> set[str]:
+        """The variables of a set of agent vertices (x, q, K): its support must stay inside."""
+        L = self.enc.layout
+        return set(L.x + L.q) | set(self.enc.knowledge_vars)
 
     @cached_property
     def not_accepting(self):

@@ -128,17 +128,18 @@ class Backend:
     def pick_iter(self, u, care_vars=None):
         return self.manager.pick_iter(u, care_vars=care_vars)
 
-    def count(self, u, nvars: int) -> int:
-        return int(self.manager.count(u, nvars))
+    def support(self, u) -> set[str]:
+        return self.manager.support(u)
 
     def node_count(self) -> int:
         """The nodes alive now (for progress bars)."""
         return len(self.manager)
 
-    def peak_nodes(self) -> int:
-        """CUDD's peak node count; dd.autoref keeps no statistics, so its current node count."""
+    def reported_nodes(self) -> int:
+        """What ``bdd_nodes`` reports: CUDD's peak node count; dd.autoref keeps no peak, so
+        there its nodes alive now (``node_count``)."""
         if self.name == "autoref":
-            return len(self.manager)
+            return self.node_count()
         with warnings.catch_warnings():  # dd warns that a key we do not read changed units
             warnings.simplefilter("ignore")
             return int(self.manager.statistics()["peak_nodes"])

@@ -1,5 +1,5 @@
 """B(K): the least cost, in hindsight, of a strategy that wins in every world, over the worlds
-compatible with the knowledge K (DESIGN.md, Facts 1 and 3). Returned as layers over K alone:
+compatible with the knowledge K (docs/design.md, Facts 1 and 3). Returned as layers over K alone:
 Bset_b = {K : B(K) <= b}.
 
 Two exact ways, and the engine says which one it used (``b_method``):
@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 from ..progress import SILENT, Progress
 from .arena import SymbolicArena
-from .layers import Layers, value_layers
+from .layers import Layers, forward_layers, value_layers
 
 
 @dataclass
@@ -46,7 +46,10 @@ def best_response(arena: SymbolicArena, winning, initial, start,
                   progress: Progress = SILENT) -> BestResponse:
     """``initial``: the start's vertices after its revelations; ``start``: the start region
     and task stage whatever the knowledge."""
-    enc = arena.enc
+    enc, bdd = arena.enc, arena.enc.bdd
+    assert bdd.support(winning) | bdd.support(initial) <= arena.current_vars
+    assert bdd.support(start) <= set(enc.layout.x + enc.layout.q)
+    result = None
     if all(f.kind == "door" for f in enc.world.facts):
         with progress.phase("B(K): lower bound, distances with unknown doors open"):
             fast = _fixed_world(arena, arena.optimistic_moves, start, progress.layer)
@@ -54,9 +57,12 @@ def best_response(arena: SymbolicArena, winning, initial, start,
             up = _fixed_world(arena, _winning_where_standing(arena, winning), start,
                               progress.layer)
         if fast.values == up.values and all(a == b for a, b in zip(fast.sets, up.sets)):
-            return BestResponse(fast, "fact3")
-    with progress.phase("B(K): forward layers over the knowledge gathered"):
-        return BestResponse(_forward(arena, winning, initial, progress.layer), "forward")
+            result = BestResponse(fast, "fact3")
+    if result is None:
+        with progress.phase("B(K): forward layers over the knowledge gathered"):
+            result = BestResponse(_forward(arena, winning, initial, progress.layer), "forward")
+    assert all(bdd.support(u) <= set(enc.knowledge_vars) for u in result.layers.sets)
+    return result
 
 
 def _fixed_world(arena: SymbolicArena, moves, start, progress=None) -> Layers:
@@ -108,8 +114,7 @@ def _forward(arena: SymbolicArena, winning, initial, progress=None) -> Layers:
     enc, bdd = arena.enc, arena.enc.bdd
     moves = {w: arena.into(winning, w, "all") for w in arena.moves}  # winning moves only
     seed = initial & winning
-    reached = value_layers(arena, lambda c: seed, [0], moves=moves,
-                           step=lambda z, w: arena.post(z, moves[w]), progress=progress)
+    reached = forward_layers(arena, seed, moves, progress)
     result = Layers(false=bdd.false)
     previous = bdd.false
     for c, f in zip(reached.values, reached.sets):

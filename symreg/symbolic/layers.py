@@ -1,13 +1,17 @@
-"""Value-layered fixpoints (DESIGN.md): a value function as sets D_c = {v : Val(v) <= c}.
+"""Value-layered fixpoints (docs/design.md): a value function as sets D_c = {v : Val(v) <= c}.
 
-Costs are integers, so each layer is a least fixpoint over the layers before it:
+Costs are integers, so each layer is a least fixpoint over the layers before it, backward
+(``value_layers``: predecessors, the game's values) or forward (``forward_layers``:
+successors, the cost of reaching):
 
     D_c = mu Z. D_prev | Term_c | U_{w>0} Pre_w(D_{c-w}) | Pre_0(Z)
 
 Only values where something can change are visited: the terminal values, then c + w for each
 layer value c that added vertices and each positive edge cost w. The iterates of each layer's
 fixpoint are kept (``ranks``): a vertex that enters at iterate j > 0 has a zero-cost move into
-iterate j - 1, so a strategy taken from them cannot loop on zero-cost cycles.
+iterate j - 1, so a strategy taken from them cannot loop on zero-cost cycles. Every set a
+function here returns is over (x, q, K) (strategies: and x'), which is asserted on the largest
+layer and on the strategy.
 """
 
 from __future__ import annotations
@@ -17,7 +21,7 @@ import heapq
 from dataclasses import dataclass, field
 from typing import Callable, Optional
 
-from .arena import SymbolicArena
+from .arena import RevealMode, SymbolicArena, check_reveal, least_fixpoint
 
 
 @dataclass
@@ -50,29 +54,44 @@ class Layers:
 
 
 def value_layers(arena: SymbolicArena, terminal: Callable, terminal_values: list,
-                 reveal: str = "all", moves=None, stop=None, progress=None,
-                 step: Optional[Callable] = None) -> Layers:
-    """The min-max (reveal "all"), cooperative ("some") or fixed-world ("none") value layers.
+                 reveal: RevealMode = "all", moves=None, stop=None, progress=None) -> Layers:
+    """Backward: the value layers of the game whose moves are ``moves`` (default: the arena's)
+    and whose environment answers as ``reveal`` says ("all": min-max, "some": cooperative,
+    "none": a fixed world), D_c = mu Z. D_prev | Term_c | U_{w>0} Pre_w(D_{c-w}) | Pre_0(Z).
 
     ``terminal(c)`` is the set of terminal vertices whose payoff is <= c (increasing in c);
-    ``terminal_values`` the payoffs that occur. ``step(target, w)`` maps a layer seen from the
-    mover (``arena.target``, computed once per layer and shared by every edge cost) to its
-    predecessors; the forward search of ``best.py`` passes a successor function instead.
-    Stops early once ``stop`` is inside a layer.
-    """
-    bdd = arena.enc.bdd
+    ``terminal_values`` the payoffs that occur. Each layer is seen from the mover once
+    (``arena.target``) and shared by every edge cost. Stops early once ``stop`` is inside a
+    layer."""
+    check_reveal(reveal)
     moves = arena.moves if moves is None else moves
-    if step is None:
-        def step(z, w):
-            return arena.pre_of_target(arena.target(z, reveal), w, moves)
-        seen = lambda z: arena.target(z, reveal)  # noqa: E731
-        step_seen = lambda t, w: arena.pre_of_target(t, w, moves)  # noqa: E731
-    else:
-        seen = lambda z: z  # noqa: E731
-        step_seen = step
+    layers = _layered(arena, moves, terminal, terminal_values,
+                      seen=lambda z: arena.target(z, reveal),
+                      step=lambda target, w: arena.pre_of_target(target, w, moves),
+                      stop=stop, progress=progress)
+    _assert_support(arena, [layers.final], arena.current_vars)
+    return layers
+
+
+def forward_layers(arena: SymbolicArena, seed, moves, progress=None) -> Layers:
+    """Forward: F_c = {vertices some play from ``seed`` through ``moves`` reaches with cost
+    <= c}, the environment revealing cooperatively (``arena.post``: any valid value of a fact
+    seen on arrival), F_c = mu Z. F_prev | seed | U_{w>0} Post_w(F_{c-w}) | Post_0(Z)."""
+    _assert_support(arena, [seed], arena.current_vars)
+    layers = _layered(arena, moves, lambda c: seed, [0], seen=lambda z: z,
+                      step=lambda z, w: arena.post(z, moves[w]), progress=progress)
+    _assert_support(arena, [layers.final], arena.current_vars)
+    return layers
+
+
+def _layered(arena: SymbolicArena, moves, terminal: Callable, terminal_values: list,
+             seen: Callable, step: Callable, stop=None, progress=None) -> Layers:
+    """The layering both directions share: ``step(seen(D), w)`` is what a cost-w move adds
+    from layer D. Only values where something can change are visited: the terminal values,
+    then c + w for each value c that added vertices and each positive edge cost w."""
+    bdd = arena.enc.bdd
     positive = [w for w in sorted(moves) if w > 0]
     layers = Layers(false=bdd.false)
-    targets = layers.targets    # each layer seen from the mover, computed once
     heap = sorted(set(terminal_values))
     done = set()
     d = bdd.false
@@ -85,21 +104,17 @@ def value_layers(arena: SymbolicArena, terminal: Callable, terminal_values: list
         for w in positive:
             i = bisect.bisect_right(layers.values, c - w)
             if i:
-                z |= step_seen(targets[i - 1], w)
+                z |= step(layers.targets[i - 1], w)
         ranks = [z & ~d]
         if 0 in moves:
-            while True:
-                z2 = z | step(z, 0)
-                if z2 == z:
-                    break
-                ranks.append(z2 & ~z)
-                z = z2
+            z, added = least_fixpoint(z, lambda u: step(seen(u), 0))
+            ranks += added[1:]
         if z == d:
             continue
         layers.values.append(c)
         layers.sets.append(z)
         layers.ranks.append(ranks)
-        targets.append(seen(z))
+        layers.targets.append(seen(z))
         d = z
         if progress:
             progress(c)
@@ -111,28 +126,27 @@ def value_layers(arena: SymbolicArena, terminal: Callable, terminal_values: list
     return layers
 
 
-def attractor(arena: SymbolicArena, target, reveal: str = "all", progress=None):
-    """mu Z. target | Pre(Z) over the moves of every cost at once: the winning region when
-    reveal is "all" (costs do not matter here, so one relation and one reveal per round);
-    ``progress()`` after each round."""
+def _assert_support(arena: SymbolicArena, sets, allowed) -> None:
+    for u in sets:
+        assert arena.enc.bdd.support(u) <= allowed, arena.enc.bdd.support(u) - allowed
+
+
+def attractor(arena: SymbolicArena, target, progress=None):
+    """mu Z. target | CPre(Z) over the moves of every cost at once: the winning region (costs
+    do not matter here, so one relation and one reveal per round); ``progress()`` after each
+    round."""
     every = {0: arena.every_move}
-    z = target
-    while True:
-        z2 = z | arena.pre(z, 0, reveal, every)
-        if z2 == z:
-            return z
-        z = z2
-        if progress:
-            progress()
+    return least_fixpoint(target, lambda z: arena.pre(z, 0, "all", every), progress)[0]
 
 
-def extract(arena: SymbolicArena, layers: Layers, reveal: str = "all", moves=None):
+def extract(arena: SymbolicArena, layers: Layers, reveal: RevealMode = "all", moves=None):
     """A positional strategy S(x, q, K, x') attaining every layer, determinized.
 
     A vertex entering layer c at iterate 0 takes a positive-cost move into D_{c-w}; one
     entering at iterate j > 0 a zero-cost move into iterate j - 1. Among the moves left, the
     smallest next-region code wins (the explicit engine uses the same rule).
     """
+    check_reveal(reveal)
     enc, bdd = arena.enc, arena.enc.bdd
     moves = arena.moves if moves is None else moves
     positive = [w for w in sorted(moves) if w > 0]
@@ -149,8 +163,9 @@ def extract(arena: SymbolicArena, layers: Layers, reveal: str = "all", moves=Non
         for new in layers.ranks[i][1:]:
             s |= new & arena.into(z, 0, reveal, moves)
             z |= new
-    s = bdd.exist(list(enc.layout.qp), s)
-    return determinize(enc, s)
+    s = determinize(enc, bdd.exist(list(enc.layout.qp), s))
+    _assert_support(arena, [s], arena.current_vars | set(enc.layout.xp))
+    return s
 
 
 def determinize(enc, s):
