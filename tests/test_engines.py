@@ -21,52 +21,10 @@ from symreg.parser import load, parse
 from symreg.printer import to_srg
 from symreg.solve import METHODS
 from symreg.symbolic import SymbolicEngine
-from worlds import shortcut_world, worlds
+from worlds import BINDING, shortcut_world, worlds
 
 SPECS = sorted(Path(__file__).resolve().parent.parent.joinpath("specs").glob("*.srg"))
 BACKENDS = ("cudd", "autoref")
-
-# One-way doors into rooms whose exit may be closed: the best response in hindsight may not
-# enter them (it must win in every world), so B is not the optimistic distance.
-BINDING = {
-    "trap": """
-region s
-region room
-region goal : a
-start s
-edge s -> room cost 1
-door d : room -> goal cost 1
-edge s -> goal cost 10
-task "F a"
-""",
-    "trap_with_look": """
-region s
-region hall
-region room
-region goal : a
-start s
-edge s -> hall cost 1
-edge hall -> s cost 1
-edge hall -> room cost 1
-door d : room -> goal cost 1 seen at hall
-edge s -> goal cost 9
-task "F a"
-""",
-    "two_rooms": """
-region s
-region r1, r2
-region goal : a
-start s
-edge s -> r1 cost 1
-edge s -> r2 cost 2
-door d1 : r1 -> goal cost 1
-door d2 : r2 -> goal cost 1
-edge r2 -> s cost 1
-edge s -> goal cost 7
-task "F a"
-""",
-}
-
 
 def outcome(solution) -> tuple:
     ev = solution.evaluation

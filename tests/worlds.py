@@ -185,3 +185,122 @@ def shortcut_world(rng, max_regions: int = 5, max_doors: int = 3) -> World:
         if len(unique) > 1:
             patterns.append(Pattern(x, unique))
     return World("shortcut", regions, "r0", edge_list, doors, tuple(patterns), rng.choice(SHORTCUT_TASKS))
+
+
+# ----- named worlds ----------------------------------------------------------------------------
+# Small worlds with hand-derived values (checked on every engine in test_engine_suite.py, and
+# against the brute force in test_explicit.py).
+
+# Algorithm 1 fooled by a second route. The robot must visit a (r3) and b (r2). Going for a
+# first (r0 r1 r3, or r0 r3 directly, both cost 6) shows door d0 at r3: open, r3 -> r2 finishes
+# at 7; closed, the robot walks back (15, against 12 in hindsight). Going for b first costs 12
+# in every world. True regrets: a-first 3 (closed: 15 - 12), b-first 5 (open: 12 - 7).
+# Eq. (8) scores a move by its worst cost minus the best cost of the *other* moves at the same
+# vertex. With two routes to r3 each one is scored against the other's best case, 7, from the
+# world where d0 is open, while its worst case, 15, happens where d0 is closed: 15 - 7 = 8.
+# b-first is scored 12 - 7 = 5, so Algorithm 1 goes for b. Without the second route
+# (r0 <-> r3), the only alternative to r1 is b-first, 15 - 12 = 3, and it chooses right.
+SECOND_ROUTE = """\
+world second_route
+region r0
+region r1
+region r2 : b
+region r3 : a
+start r0
+edge r0 <-> r1 cost 3
+edge r0 <-> r2 cost 3
+edge r1 <-> r3 cost 3
+edge r0 <-> r3 cost 6
+door d0 : r3 -> r2 cost 1
+task "F a & F b"
+environment open { d0 open }
+environment closed { d0 closed }
+"""
+
+
+# Algorithm 1 compares worlds that are not the same world, and its eq. (19) value is not the
+# regret of its strategy. From r0: via r1 (5) to r3 (6) is safe, 11; r2 (3) shows both doors:
+# d0 open, r2 -> r3 at 0 (3 in all); d0 closed and d1 open, r2 r1 r3 (10); both closed, back
+# through r0 (17, against 11 in hindsight). Going to r2 first has true regret 6. Eq. (8) scores
+# it aVal - cVal = 17 - 6, the 6 being r1's best case (r0 r1 r2 r3 with both doors open, a world
+# where hindsight pays 3): 11. Going to r1 first scores 13 - 3 = 10 (its worst case, r0 r1 r2 r1
+# r3 with d1 open and d0 closed, against r2's best case from a world where d0 is open). So
+# Algorithm 1 goes to r1 and claims 10, but that strategy's true regret is 8 (r0 r1 r3 = 11
+# where d0 is open and d1 closed, against r0 r2 r3 = 3).
+TWO_DOORS = """\
+world two_doors
+region r0
+region r1
+region r2
+region r3 : a
+start r0
+edge r0 <-> r1 cost 5
+edge r0 <-> r2 cost 3
+edge r1 <-> r3 cost 6
+door d0 : r2 -> r3 cost 0
+door d1 : r1 <-> r2 cost 1 seen at r2
+task "F a"
+"""
+
+
+# The best response must itself win in every world (eq. 6: min over Stra_phi). Door e is a
+# one-way way into room r, whose only exit is door d to the target t; d can be seen from p.
+# In the world where both are open, the cheapest path is s r t (2), but entering r without
+# knowing d may trap the robot, so the best response there looks from p first: s p s r t (8).
+# Against that, going straight to t (10) has regret 2; against the unrestricted 2 it would be 8,
+# and the detour through p would look better (6), which is wrong.
+TRAP = """\
+world trap
+region s
+region p
+region r
+region t : a
+start s
+edge s -> t cost 10
+edge s <-> p cost 3
+door e : s -> r cost 1
+door d : r -> t cost 1 seen at p
+task "F a"
+"""
+
+
+# One-way doors into rooms whose exit may be closed: the best response in hindsight may not
+# enter them (it must win in every world), so B is not the optimistic distance.
+BINDING = {
+    "trap": """
+region s
+region room
+region goal : a
+start s
+edge s -> room cost 1
+door d : room -> goal cost 1
+edge s -> goal cost 10
+task "F a"
+""",
+    "trap_with_look": """
+region s
+region hall
+region room
+region goal : a
+start s
+edge s -> hall cost 1
+edge hall -> s cost 1
+edge hall -> room cost 1
+door d : room -> goal cost 1 seen at hall
+edge s -> goal cost 9
+task "F a"
+""",
+    "two_rooms": """
+region s
+region r1, r2
+region goal : a
+start s
+edge s -> r1 cost 1
+edge s -> r2 cost 2
+door d1 : r1 -> goal cost 1
+door d2 : r2 -> goal cost 1
+edge r2 -> s cost 1
+edge s -> goal cost 7
+task "F a"
+""",
+}
