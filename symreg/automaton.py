@@ -3,7 +3,7 @@
 Spot gives a deterministic terminal Buchi automaton; its *final* states are those whose every
 reachable non-trivial SCC is accepting (their language is universal), which is exactly the set
 of states reached by good prefixes. All final states are merged into one absorbing state.
-Convention (DESIGN.md): the label of the region being entered is read, and the start's too.
+Convention (docs/design.md): the label of the region being entered is read, and the start's too.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Reading ``.srg`` files (DSL.md) into a ``World``: lark's LALR parser, then semantic checks.
+"""Reading ``.srg`` files (docs/language.md) into a ``World``: lark's LALR parser, then semantic checks.
 
 Every error is a ``SpecError`` at file:line:column; names are checked against declarations
 with the nearest declared name as a suggestion. Warnings (a proposition labelling no region)
@@ -249,9 +249,9 @@ class _Builder:
     def check_namespace(self, by_kind, regions, doors) -> None:
         """Regions and doors share one namespace; environment names must differ among themselves.
 
-        DSL.md puts environments in that namespace too, but its own example names an
-        environment after its door (`wall`); environments are only named on the command line,
-        where no ambiguity arises, so the example stays valid.
+        Environments may repeat a door's name (docs/language.md, "Names"): the motivating example
+        names an environment after its door (`wall`); environments are only named on the command
+        line, where no ambiguity arises.
         """
         for name, (token, _) in doors.items():
             if name in regions:

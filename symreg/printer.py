@@ -1,4 +1,4 @@
-"""Writing a ``World`` back as ``.srg`` text (DSL.md): ``parser.parse(to_srg(w)).world == w``.
+"""Writing a ``World`` back as ``.srg`` text (docs/language.md): ``parser.parse(to_srg(w)).world == w``.
 
 It exists so that worlds built in Python (random worlds in property tests, generated maps) can be
 written to files that every command reads, and so that the parser can be tested by round trips.

@@ -1,7 +1,7 @@
 """What the engines return: exact evaluations of strategies, runs in one world, solutions.
 
 Every number reported for any method comes from an exact evaluation of the strategy the method
-returned (DESIGN.md); ``claimed_regret`` is the paper's own eq. (19) value, kept for comparison.
+returned (docs/design.md); ``claimed_regret`` is the paper's eq. (19) value, kept for comparison.
 """
 
 from __future__ import annotations

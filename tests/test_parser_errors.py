@@ -1,4 +1,4 @@
-"""Every error DSL.md requires: its words, exact line and column, the caret, the CLI's exit 2.
+"""Every error of docs/language.md: its words, exact line and column, the caret, the CLI's exit 2.
 
 Each test gives a small .srg text, the expected position, the text the caret must point at and
 key words of the message; ``expect_error`` checks the library (``parser.parse`` raises SpecError)
@@ -165,7 +165,7 @@ def test_door_named_like_region(expect_error):
 
 
 def test_environment_may_share_a_door_name():
-    """DSL.md's own example names an environment `wall` like its door: it must parse."""
+    """The motivating example names an environment `wall` like its door: it must parse."""
     spec = parse(MOTIVATING, "motivating.srg")
     assert [e.name for e in spec.world.environments] == ["no_wall", "wall"]
     assert [d.name for d in spec.world.doors] == ["wall"]

@@ -1,7 +1,7 @@
 """Hypothesis strategies for small random valid worlds, shared by the property tests.
 
 ``worlds(...)`` draws ``World`` objects built directly (``World.__post_init__`` checks rule A3),
-valid in the sense of DSL.md: every such world can be printed by ``symreg.printer.to_srg`` and
+valid in the sense of docs/language.md: every such world can be printed by ``symreg.printer.to_srg`` and
 parsed back unchanged. They are *not* guaranteed to be winnable: filter with the engine if a test
 needs that, or use ``chain=True`` to make every region reachable in the underlying graph.
 

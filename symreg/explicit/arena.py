@@ -4,7 +4,7 @@ An agent vertex is (x, q, K): region, task-automaton state, knowledge. A *move* 
 choice of an existing passage out of x (the paper's environment vertex (x, q, K, x^)); its
 *outcomes* are the agent vertices the environment may answer with: every way of revealing the
 facts seen at x^ that K does not know yet. Accepting vertices are terminal: the robot stops at
-the first one (DESIGN.md, Fact 2).
+the first one (docs/design.md, Fact 2).
 """
 
 from __future__ import annotations

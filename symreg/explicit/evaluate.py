@@ -1,4 +1,4 @@
-"""Exact evaluation of a positional strategy on the explicit arena (DESIGN.md, Fact 1).
+"""Exact evaluation of a positional strategy on the explicit arena (docs/design.md, Fact 1).
 
 reg(xi) = max over the plays pi of xi of cost(pi) - B(K_end(pi)), where B(K) is the least cost
 of a cooperative play from the start, through winning moves, to an accepting vertex, whose

@@ -1,6 +1,6 @@
 """The synthesis methods on the explicit arena, each returning a positional strategy table.
 
-- ``exact``: the min-max game with terminal payoff -B(K) (DESIGN.md, Fact 2): minimum regret;
+- ``exact``: the min-max game with terminal payoff -B(K) (docs/design.md, Fact 2): minimum regret;
 - ``worst-case``: the min-max game with payoff 0 (the standard game-based planner);
 - ``optimistic``: free-space assumption, replanning at every vertex as if unknown doors were
   open (and unknown successor patterns allowed every successor);

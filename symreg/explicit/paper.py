@@ -1,6 +1,6 @@
 """The paper's Algorithm 1 (eq. 8-18), faithfully, on the explicit arena.
 
-It is a *local* heuristic (DESIGN.md): Reg(v_a, v_e) compares the chosen move's worst case with
+It is a *local* heuristic (docs/design.md): Reg(v_a, v_e) compares the chosen move's worst case with
 the alternatives' best case at each vertex separately, so its strategy may have a larger true
 regret than the optimum and its eq. (19) value may differ from that strategy's true regret. The
 strategy it returns is always evaluated exactly elsewhere.

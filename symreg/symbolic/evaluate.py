@@ -1,4 +1,4 @@
-"""Exact evaluation of a positional strategy S(x, q, K, x') (DESIGN.md, Fact 1), symbolically.
+"""Exact evaluation of a positional strategy S(x, q, K, x') (docs/design.md, Fact 1), symbolically.
 
 The games where the agent has no choice but S's: the regret layers (terminal payoff -B(K)),
 the worst case (payoff 0, the environment maximising) and the best case (the environment
