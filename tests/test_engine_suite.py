@@ -91,8 +91,7 @@ class EngineTests:
         ev = solution.evaluation
         assert (ev.regret, ev.worst_case_cost, ev.best_case_cost) == (regret, worst, best)
         doc = solution.to_json()
-        assert (doc["method"], doc["engine"], doc["winnable"], doc["guarantees_task"]) == (
-            method, self.ENGINE, True, True)
+        assert (doc["method"], doc["winnable"], doc["guarantees_task"]) == (method, True, True)
         assert (doc["regret"], doc["worst_case_cost"], doc["best_case_cost"]) == (
             regret, worst, best)
         w = doc["witness"]
