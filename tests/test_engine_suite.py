@@ -108,9 +108,11 @@ class EngineTests:
         spec, engine = engines(MOTIVATING)
         solution = engine.solve("exact")
         self.check_solution(solution, "exact", 2, 12, 3)
-        assert solution.to_json()["witness"] == {
-            "environment": {"wall": "closed"}, "path": ["r0", "r2", "r0", "r1", "r3", "r4", "r5"],
-            "cost": 12, "best_response_cost": 10}
+        witness = solution.to_json()["witness"]
+        assert {k: witness[k] for k in ("environment", "revealed", "path", "cost",
+                                        "best_response_cost")} == {
+            "environment": {"wall": "closed"}, "revealed": {"wall": "closed"},
+            "path": ["r0", "r2", "r0", "r1", "r3", "r4", "r5"], "cost": 12, "best_response_cost": 10}
         no_wall = self.run(engine, solution, spec, "no_wall")
         assert (no_wall.path, no_wall.cost, no_wall.best_response_cost) == (("r0", "r2", "r5"), 3, 3)
         wall = self.run(engine, solution, spec, "wall")
