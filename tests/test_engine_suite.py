@@ -265,14 +265,18 @@ class EngineTests:
         assert witness["environment"]["door_b3_park3"] == "closed"
 
     # ----- worlds where no strategy guarantees the task -------------------------------------
-    @pytest.mark.parametrize("text, hidden", [(DOOR_ONLY, "d closed"),
-                                              (NO_WAY, "nothing is hidden")])
+    # The reason is the same sentence from every engine: where the door is closed nothing
+    # reaches t; in no_way no passage leaves s at all.
+    @pytest.mark.parametrize("text, reason", [
+        (DOOR_ONLY, "the task cannot be done at all in any environment where d is closed"),
+        (NO_WAY, "the task cannot be done in any environment: no path from s does it, "
+                 "whatever is hidden")], ids=["door_only", "no_way"])
     @pytest.mark.parametrize("method", METHODS)
-    def test_unwinnable(self, engines, text, hidden, method):
+    def test_unwinnable(self, engines, text, reason, method):
         _, engine = engines(text)
         solution = engine.solve(method)
         assert not solution.winnable and solution.evaluation is None
-        assert solution.strategy is None and hidden in solution.reason
+        assert solution.strategy is None and solution.reason == reason
         doc = solution.to_json()
         assert (doc["winnable"], doc["guarantees_task"], doc["regret"], doc["witness"]) == (
             False, False, None, None)
