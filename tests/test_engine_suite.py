@@ -293,3 +293,7 @@ class TestSymbolicCudd(EngineTests):
 
 class TestSymbolicAutoref(EngineTests):
     ENGINE, BACKEND = "symbolic", "autoref"
+
+
+class TestSearch(EngineTests):
+    ENGINE = "search"
