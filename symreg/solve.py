@@ -26,13 +26,17 @@ ENGINES = ("auto", "symbolic", "search", "explicit")
 def make_engine(spec: Spec, engine: str = "auto", backend: str = "cudd",
                 progress: Progress = SILENT, max_memory: Optional[int] = None,
                 reorder: bool = False) -> Engine:
-    """The engine for a spec. ``auto`` is the search engine where knowledge matters (door
-    worlds with many doors, ``search.suits``) and the symbolic engine elsewhere.
+    """The engine for a spec. ``auto`` is the search engine for door worlds (where doors are
+    few in a large map, a first try within a budget: ``search.dense``) and the symbolic engine
+    elsewhere.
     ``max_memory`` is in bytes (CUDD's limit for the symbolic engine, the process's resident
     size for the search engine); ``backend`` and ``reorder`` concern BDDs only."""
     if engine == "auto":
-        from .search import suits
-        engine = "search" if suits(spec.world) else "symbolic"
+        from .search import FIRST_TRY, SearchEngine, dense, supports
+        if supports(spec.world):
+            return SearchEngine(spec, backend=backend, progress=progress, max_memory=max_memory,
+                                budget=None if dense(spec.world) else FIRST_TRY)
+        engine = "symbolic"
     if engine == "explicit":
         from .explicit import ExplicitEngine
         return ExplicitEngine(spec)

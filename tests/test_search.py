@@ -151,3 +151,12 @@ def test_evaluation_of_large_search_strategies(seed, way, monkeypatch):
         key = "regret" if method == "exact" else "worst_case_cost"
         assert getattr(got.evaluation, key) == getattr(ref.evaluation, key)
         check_witness(search, got)
+
+
+def test_first_try_past_its_budget_hands_the_world_to_the_symbolic_engine():
+    """auto on few doors in a large map: a budgeted first try, then the symbolic layers, with
+    the same exact regret and a solution that says what happened."""
+    spec = parse(BINDING["two_rooms"], "two_rooms")
+    tried = SearchEngine(spec, budget=0).solve("exact")
+    assert tried.engine == "symbolic" and "first try" in tried.stats["fallback"]
+    assert tried.evaluation.regret == ExplicitEngine(spec).solve("exact").evaluation.regret

@@ -32,7 +32,7 @@ from ..symbolic.layers import extract, value_layers
 from .bounds import INF, Distances
 from .bounded import bounded_evaluation
 from .evaluate import evaluate, key_of, knowledge
-from .game import Game, Key
+from .game import Game, Key, OverBudget
 
 
 EVALUATION_BUDGET = 50_000_000
@@ -45,13 +45,17 @@ def supports(world: World) -> bool:
     return all(f.kind == "door" for f in world.facts)
 
 
-def suits(world: World) -> bool:
-    """``--engine auto``'s rule: the search where knowledge matters (door worlds where at
-    least one passage in ten is a door, or small ones), the symbolic layers where few doors
-    sit in a large map: there the facts that do not matter multiply the search's vertices and
-    cost the BDDs nothing (BENCHMARKS.md: a 32x32 city with 120 doors, 6 % of its streets)."""
+def dense(world: World) -> bool:
+    """Where knowledge matters: at least one passage in ten is a door, or the map is small.
+    ``--engine auto`` runs the search there; on a door world with few doors in a large map it
+    first tries the search within ``FIRST_TRY`` tests, then the symbolic layers, which do not
+    mind facts that do not matter (BENCHMARKS.md: 32x32 cities with 120 doors, 6 % of their
+    streets, take the search 0.05 s or 12 s by seed, the layers 3.5-4 s)."""
     gated = sum(e.door is not None for e in world.edges)
-    return supports(world) and (10 * gated >= len(world.edges) or len(world.regions) <= 64)
+    return 10 * gated >= len(world.edges) or len(world.regions) <= 64
+
+
+FIRST_TRY = 2000
 
 
 class SearchStrategy:
@@ -74,8 +78,12 @@ class SearchEngine:
     name = "search"
 
     def __init__(self, spec: Spec, backend: str = "cudd", progress: Progress = SILENT,
-                 max_memory: Optional[int] = None):
+                 max_memory: Optional[int] = None, budget: Optional[int] = None):
+        """``budget``: a first try of at most that many tests and a vertex-by-vertex
+        evaluation, after which the symbolic engine solves the world instead (``auto`` on
+        large maps with few doors)."""
         t0 = time.perf_counter()
+        self.budget = budget
         self.spec, self.world, self.dfa = spec, spec.world, spec.automaton
         self.backend, self.progress, self.max_memory = backend, progress, max_memory
         self._fallback = None
@@ -133,6 +141,10 @@ class SearchEngine:
             t1 = time.perf_counter()
             with self.progress.phase("exact evaluation"):
                 strategy, evaluation = self._evaluate(game, choose, stats)
+        except OverBudget:
+            return self._delegate(method, f"the first try ran past its budget of {self.budget} "
+                                  "tests or its vertex-by-vertex evaluation (few doors in a "
+                                  "large map)")
         finally:
             sys.setrecursionlimit(limit)
         if evaluation is None:
@@ -156,6 +168,8 @@ class SearchEngine:
         if evaluation is not None:
             stats["evaluation"] = "search"
             return SearchStrategy(self.dist, choose), evaluation
+        if self.budget is not None:
+            raise OverBudget
         if game is None:
             return None, None
         if not game.cost_game:
@@ -173,7 +187,8 @@ class SearchEngine:
 
     def _search(self, method: Method, stats: dict) -> Game:
         """The regret game (exact) or the cost game (worst-case) solved from the start."""
-        game = Game(self.dist, "regret" if method == "exact" else "cost", self._check_memory)
+        game = Game(self.dist, "regret" if method == "exact" else "cost", self._check_memory,
+                    self.budget)
         thresholds = []
         bounds = [game.bounds(v) for v in self.roots]   # the value lies between them
         with self.progress.phase(f"{method} strategy: thresholds between the bounds",

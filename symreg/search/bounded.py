@@ -23,11 +23,7 @@ from typing import Optional
 
 from ..result import Evaluation
 from .evaluate import witness_of
-from .game import Game, Key, outcomes
-
-
-class OverBudget(Exception):
-    pass
+from .game import Game, Key, OverBudget, outcomes
 
 
 def bounded_evaluation(game: Game, roots: list[Key], value: float,

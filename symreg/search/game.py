@@ -17,7 +17,7 @@ strategy trees finds it. Proven upper bounds never depend on the path.
 
 from __future__ import annotations
 
-from typing import Callable, Literal
+from typing import Callable, Literal, Optional
 
 from .bounds import INF, Distances
 
@@ -26,8 +26,13 @@ Payoff = Literal["regret", "cost"]
 CHECK_EVERY = 1 << 14
 
 
+class OverBudget(Exception):
+    """A bounded piece of work (tests, or an evaluation's vertices) ran past its budget."""
+
+
 class Game:
-    def __init__(self, dist: Distances, payoff: Payoff, checkpoint: Callable[[], None]):
+    def __init__(self, dist: Distances, payoff: Payoff, checkpoint: Callable[[], None],
+                 budget: Optional[int] = None):
         self.dist = dist
         self.cost_game = payoff == "cost"
         self.payoff = dist.best
@@ -35,7 +40,7 @@ class Game:
         self.hi: dict[Key, float] = {}
         self.move: dict[Key, int] = {}     # the move proving ``hi``, where it beats the plan
         self.path: dict[Key, float] = {}   # the vertices being tested, with their thresholds
-        self.checkpoint = checkpoint
+        self.checkpoint, self.budget = checkpoint, budget
         self.tests = 0
 
     # ----- the arena ---------------------------------------------------------------------
@@ -106,6 +111,8 @@ class Game:
         self.tests += 1
         if self.tests % CHECK_EVERY == 0:
             self.checkpoint()
+        if self.budget is not None and self.tests > self.budget:
+            raise OverBudget
         self.path[key] = b
         try:
             return self._expand(key, b)
