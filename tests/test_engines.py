@@ -73,6 +73,7 @@ def check_agree(spec) -> None:
             if got.evaluation.winning:
                 w = got.evaluation.witness
                 assert w.cost - w.best_response_cost == got.evaluation.regret
+                assert w == ref.evaluation.witness, (method, backend, to_srg(spec.world))  # one rule
                 assert set(w.seen) == {f.name for f in spec.world.facts
                                        if f.revealed_at & set(w.path)}
             # every named environment: the same run, the same best response

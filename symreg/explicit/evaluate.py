@@ -82,21 +82,26 @@ def evaluate(arena: Arena, best: BestResponse, choose: Choose) -> Evaluation:
     if failed:
         return Evaluation(False, None, None, None, None, failed[1])
     top = max(results, key=lambda r: r[0])
-    b, ku = best(top[4])
+    b, _ = best(top[4])
     cost = top[0] + b
     world = arena.world
-    env = complete(world, top[4], ku)
+    env = complete(world, best, top[4])
     return Evaluation(True, int(top[0]), int(max(r[1] for r in results)),
                       int(min(r[2] for r in results)),
                       Witness.of(world, env, top[3], int(cost), int(b)))
 
 
-def complete(world, k: Knowledge, ku: Optional[Knowledge]) -> tuple[int, ...]:
-    """A full world agreeing with both knowledges (unknown doors open, other facts first value)."""
-    values = []
-    for f, a, b in zip(world.facts, k, ku or world.no_knowledge):
-        values.append(a if a is not None else b if b is not None else len(f.domain) - 1
-                      if f.kind == "door" else 0)
+def complete(world, best: BestResponse, k: Knowledge) -> tuple[int, ...]:
+    """The witness's whole world, by the symbolic engine's rule: each fact k does not know, in
+    order, takes the largest value for which some knowledge fixing the facts so far still has
+    B <= B(k) (the least refined one: every later fact unknown). For door worlds: T_opt(k)."""
+    b, _ = best(k)
+    values = list(k)
+    for f, v in enumerate(k):
+        if v is None:
+            values[f] = next(u for u in reversed(range(len(world.facts[f].domain)))
+                             if best(tuple(values[:f]) + (u,) + (None,) * (len(k) - f - 1))[0]
+                             <= b)
     return tuple(values)
 
 
