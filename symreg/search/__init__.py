@@ -146,9 +146,9 @@ class SearchEngine:
             with self.progress.phase("exact evaluation"):
                 strategy, evaluation = self._evaluate(game, choose, stats)
         except OverBudget:
+            tried = sum(self.phases.values()) + time.perf_counter() - start
             return self._delegate(method, f"the first try ran past its budget of {self.budget} "
-                                  "tests or its vertex-by-vertex evaluation (few doors in a "
-                                  "large map)")
+                                  "tests or its vertex-by-vertex evaluation", tried)
         finally:
             sys.setrecursionlimit(limit)
         if evaluation is None:
@@ -184,9 +184,13 @@ class SearchEngine:
         strategy, stats["evaluation"] = self._as_bdd(game), "symbolic"
         return strategy, self._symbolic().evaluate(strategy)
 
-    def _delegate(self, method: Method, reason: str) -> Solution:
+    def _delegate(self, method: Method, reason: str, tried: float = 0.0) -> Solution:
+        """The symbolic engine's solution; ``tried``: seconds of a first try, counted in."""
         solution = self._symbolic().solve(method)
         solution.stats["fallback"] = f"symbolic engine: {reason}"
+        if tried:
+            solution.seconds += tried
+            solution.stats.setdefault("phases", {})["search_first_try"] = round(tried, 4)
         return solution
 
     def _search(self, method: Method, stats: dict) -> Game:
