@@ -13,7 +13,6 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Literal, Optional, Protocol, runtime_checkable
 
 if TYPE_CHECKING:
-    from .model import Knowledge
     from .result import Run, Solution
     from .symbolic.encoding import Encoding
 

@@ -9,18 +9,9 @@ import symreg.solve
 from symreg.errors import ResourceLimit
 from symreg.generate import city
 from symreg.printer import to_srg
+from worlds import BINDING
 
-TRAP = """
-region s
-region room
-region goal : a
-start s
-edge s -> room cost 1
-door d : room -> goal cost 1
-edge s -> goal cost 10
-task "F a"
-environment shut { d closed }
-"""
+TRAP = BINDING["trap"] + "environment shut { d closed }\n"
 
 IMPOSSIBLE = """
 region s

@@ -13,7 +13,6 @@ import random
 
 import pytest
 from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
 
 from symreg.engine import Engine, Strategy
 from symreg.explicit import ExplicitEngine
@@ -22,8 +21,7 @@ from symreg.parser import parse
 from symreg.printer import to_srg
 from symreg.search import SearchEngine
 from symreg.solve import make_engine
-from test_engines import BINDING
-from worlds import shortcut_world, worlds
+from worlds import BINDING, shortcut_world, worlds
 
 SETTINGS = dict(deadline=None, suppress_health_check=list(HealthCheck), database=None)
 
