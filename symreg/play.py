@@ -1,32 +1,53 @@
-"""Playing a positional strategy in one actual world: the path, whether the task got done,
-the cost. Both engines run their strategies through this one loop."""
+"""Walking a positional strategy through the world: one loop for every place that follows a
+strategy, with the environment's answer at each reveal pluggable (``outcome``): the actual
+world (``play``), the outcome that keeps the regret (a witness), one that keeps the strategy
+outside where it surely succeeds (how it fails)."""
 
 from __future__ import annotations
 
-from typing import Callable, Optional
+from dataclasses import dataclass
+from typing import Callable, Literal, Optional
 
 from .automaton import TaskAutomaton
-from .model import World
+from .model import Knowledge, World
+
+Outcome = Callable[[Knowledge, str, int], Knowledge]
+"""(knowledge, region entered, task stage there) -> the knowledge after what is seen there."""
 
 
-def play(world: World, dfa: TaskAutomaton, choose: Callable[[tuple], Optional[str]],
-         actual: tuple[int, ...]) -> tuple[tuple[str, ...], bool, int]:
-    """Follow ``choose`` (vertex (x, q, K) -> next region or None) in the world ``actual``
-    until the task is done, the strategy stops or names no passage, or a vertex repeats."""
-    k = next(world.reveal_in(world.no_knowledge, world.start, actual))
-    v = (world.start, dfa.step(dfa.initial, world.labels(world.start)), k)
+@dataclass(frozen=True)
+class Walk:
+    path: tuple[str, ...]
+    end: tuple                  # the last vertex (x, q, K)
+    cost: int
+    ending: Literal["done", "stopped", "looped"]   # stopped: no move, or no such passage
+
+
+def walk(world: World, dfa: TaskAutomaton, choose: Callable[[tuple], Optional[str]],
+         outcome: Outcome) -> Walk:
+    """Follow ``choose`` (vertex (x, q, K) -> next region or None) from the start until the task
+    is done, the strategy stops or names no passage, or a vertex repeats."""
+    q = dfa.step(dfa.initial, world.labels(world.start))
+    v = (world.start, q, outcome(world.no_knowledge, world.start, q))
     path, cost, seen = [world.start], 0, {v}
     while v[1] not in dfa.accepting:
         target = choose(v)
         edge = next((e for e in world.out_edges[v[0]]
                      if e.target == target and world.exists(e, v[2])), None)
         if edge is None:
-            break
-        v = (target, dfa.step(v[1], world.labels(target)),
-             next(world.reveal_in(v[2], target, actual)))
+            return Walk(tuple(path), v, cost, "stopped")
+        q = dfa.step(v[1], world.labels(target))
+        v = (target, q, outcome(v[2], target, q))
         path.append(target)
         cost += edge.cost
         if v in seen:
-            break
+            return Walk(tuple(path), v, cost, "looped")
         seen.add(v)
-    return tuple(path), v[1] in dfa.accepting, cost
+    return Walk(tuple(path), v, cost, "done")
+
+
+def play(world: World, dfa: TaskAutomaton, choose: Callable[[tuple], Optional[str]],
+         actual: tuple[int, ...]) -> tuple[tuple[str, ...], bool, int]:
+    """``choose`` in the world whose fact values are ``actual``: (path, task done, cost)."""
+    w = walk(world, dfa, choose, lambda k, x, q: next(world.reveal_in(k, x, actual)))
+    return w.path, w.ending == "done", w.cost

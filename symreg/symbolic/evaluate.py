@@ -9,6 +9,7 @@ play keeps the value at every reveal; a failing strategy is followed where it fa
 from __future__ import annotations
 
 from ..model import Knowledge
+from ..play import walk
 from ..reason import ending
 from ..result import Evaluation, Witness
 from .layers import Layers, value_layers
@@ -52,20 +53,11 @@ def _value(engine, layers: Layers, x: str, q: int, k: Knowledge):
 
 def _witness(engine, strategy, regret: Layers) -> Witness:
     """A play attaining the regret: the environment keeps the value at each reveal."""
-    world, dfa = engine.world, engine.dfa
-    v = max(((world.start, engine.q0, k) for k in _initial_knowledges(engine)),
-            key=lambda u: _value(engine, regret, *u))
-    path, cost = [v[0]], 0
-    while v[1] not in dfa.accepting:
-        target = strategy.choose(v)
-        edge = next(e for e in world.out_edges[v[0]] if e.target == target)
-        q2 = dfa.step(v[1], world.labels(target))
-        v = max(((target, q2, k) for k in world.reveal(v[2], target)),
-                key=lambda u: _value(engine, regret, *u))
-        path.append(target)
-        cost += edge.cost
-    b = engine.best.value_of(engine.enc.knowledge(v[2]))
-    return Witness.of(world, _completion(engine, v[2]), path, cost, b)
+    world = engine.world
+    w = walk(world, engine.dfa, strategy.choose, lambda k, x, q: max(
+        world.reveal(k, x), key=lambda k2: _value(engine, regret, x, q, k2)))
+    b = engine.best.value_of(engine.enc.knowledge(w.end[2]))
+    return Witness.of(world, _completion(engine, w.end[2]), w.path, w.cost, b)
 
 
 def _completion(engine, k: Knowledge) -> tuple[int, ...]:
@@ -87,17 +79,8 @@ def _completion(engine, k: Knowledge) -> tuple[int, ...]:
 def _failure(engine, strategy, safe) -> str:
     """Follow the strategy where the environment keeps it outside the set where it surely
     succeeds, until it stops or repeats a vertex."""
-    world, dfa, enc = engine.world, engine.dfa, engine.enc
-    v = next((world.start, engine.q0, k) for k in _initial_knowledges(engine)
-             if (enc.vertex(world.start, engine.q0, k) & ~safe) != enc.bdd.false)
-    seen = {v}
-    while True:
-        target = strategy.choose(v)
-        if target is None:
-            return ending(world, v[0], v[2], looped=False)
-        q2 = dfa.step(v[1], world.labels(target))
-        v = next((target, q2, k) for k in world.reveal(v[2], target)
-                 if (enc.vertex(target, q2, k) & ~safe) != enc.bdd.false)
-        if v in seen:
-            return ending(world, v[0], v[2], looped=True)
-        seen.add(v)
+    world, enc = engine.world, engine.enc
+    w = walk(world, engine.dfa, strategy.choose, lambda k, x, q: next(
+        k2 for k2 in world.reveal(k, x) if (enc.vertex(x, q, k2) & ~safe) != enc.bdd.false))
+    assert w.ending != "done", "a play outside the safe set does not get the task done"
+    return ending(world, w.end[0], w.end[2], looped=w.ending == "looped")
