@@ -2,12 +2,14 @@
 
 Door worlds only (``docs/design.md``, "Search engine"). Knowledge is two bitmasks over the doors,
 ``known`` and ``opened`` (a subset of ``known``); a product state ``s = x * |Q| + q`` pairs a region
-with a task stage. For each knowledge, backward Dijkstras over the product give
+with a task stage. Every distance is one to acceptance over the plain edges and a set of usable
+doors, memoised per such set (whole product graph at once when small, else an A* per state):
 
-- ``optimistic(closed)``: distance to acceptance in T_opt(K), where every door K does not know
-  is open (it depends only on the doors known closed);
-- ``pessimistic(opened)``: distance over the edges that exist in every completion of K (plain
-  edges and doors known open); finite exactly on the winning region (monotone winning);
+- ``optimistic(closed, s)``: in T_opt(K), where every door K does not know is open (it depends
+  only on the doors known closed);
+- ``pessimistic(opened, s)``: over the edges that exist in every completion of K (plain edges
+  and doors known open); finite exactly on the winning region (monotone winning); ``plan``
+  gives its next region;
 - ``best(closed)``: B(K), the best response in hindsight, = opt_W(T_opt(K)) by Fact 3: the
   optimistic distance from the start when the winning-move restriction cannot bind (checked once
   for the world), else a cooperative search in T_opt(K) through winning moves.
@@ -19,7 +21,6 @@ from __future__ import annotations
 
 import heapq
 from functools import lru_cache
-
 
 from ..automaton import TaskAutomaton
 from ..model import World
