@@ -32,7 +32,7 @@ from ..symbolic.layers import extract, value_layers
 from .bounds import INF, Distances
 from .bounded import bounded_evaluation
 from .evaluate import evaluate, key_of, knowledge
-from .game import Game, Key, OverBudget
+from .game import Game, Key, OverBudget, initial
 
 
 EVALUATION_BUDGET = 50_000_000
@@ -99,9 +99,9 @@ class SearchEngine:
         self.fallback_reason = None
         with progress.phase("bounds"):
             self.dist = Distances(self.world, self.dfa)
-            game = Game(self.dist, "cost", self._check_memory)
-            self.roots = game.initial()
-            self._winnable = all(game.bounds(v)[1] < INF for v in self.roots)
+            self.roots = initial(self.dist)
+            self._winnable = all(self.dist.pessimistic(opened, s) < INF      # monotone winning
+                                 for s, _, opened in self.roots)
         self.phases = {"bounds": time.perf_counter() - t0}
 
     def _symbolic(self):

@@ -27,9 +27,10 @@ from ..model import World
 
 INF = float("inf")
 WHOLE_GRAPH = 1024
-"""Product graphs up to this many states get one Dijkstra per knowledge over all of them;
-larger ones an A* per queried state (measured: a 6x6 city 1.7 s vs 2.8 s, a 32x32 city the
-other way round by 20x)."""
+"""Product graphs up to this many states get every state's distance per usable-door set at
+once, by inserting doors into a known set; larger ones an A* per queried state. Measured side by
+side (CPU s, search engine, exact): 6x6 city with 22 doors 0.17 against 0.56 by A*, 8x8 with 49
+28.5 both, corridor rooms 16/24 6.7 against 4.5; a 32x32 city (3072 states) by A* 0.05 s."""
 
 
 class Distances:

@@ -44,10 +44,6 @@ class Game:
         self.tests = 0
 
     # ----- the arena ---------------------------------------------------------------------
-    def initial(self) -> list[Key]:
-        d = self.dist
-        return outcomes(d.seen[d.x0], 0, 0, d.start)
-
     def moves(self, key: Key):
         """(cost, target region, outcomes) for each passage that exists under K."""
         d = self.dist
@@ -161,6 +157,11 @@ class Game:
         if s % self.dist.nq in self.dist.accepting:
             return -1
         return self.dist.plan(opened, s)
+
+
+def initial(dist: Distances) -> list[Key]:
+    """The start's vertices, after what standing there reveals."""
+    return outcomes(dist.seen[dist.x0], 0, 0, dist.start)
 
 
 def outcomes(new: int, known: int, opened: int, s: int) -> list[Key]:
