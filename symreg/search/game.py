@@ -55,35 +55,47 @@ class Game:
                                      t * d.nq + d.step[q][t])
 
     def bounds(self, key: Key) -> tuple[float, float]:
-        """The proven interval, first [L, U]: U = d_pess - B(K) (the sure-edge plan, and B only
-        grows along a play); L = d_opt - B(K) (in T_opt(K) no play costs less than d_opt, and
-        it ends knowing less than T_opt(K), so with B(K_end) <= B(K)). Closing, in addition,
-        each unknown door of the optimistic path (other completions T, d_T - B(T)) tightens L
-        but costs more distances than it saves (8x8 city, 49 doors: 45 s vs 33 s). In the
-        cost game L = U: the world that closes every unknown door costs d_pess."""
+        """The proven interval, first [L, U]."""
+        return self.lower(key), self.upper(key)
+
+    def lower(self, key: Key) -> float:
+        """The proven lower bound, first L = d_opt - B(K): in T_opt(K) no play costs less than
+        d_opt, and it ends knowing less than T_opt(K), so with B(K_end) <= B(K). Closing, in
+        addition, each unknown door of the optimistic path (other completions T, d_T - B(T))
+        tightens L but costs more distances than it saves (8x8 city, 49 doors: 45 s vs 33 s).
+        In the cost game L = U: the world that closes every unknown door costs d_pess."""
         lo = self.lo.get(key)
-        if lo is not None:
-            return lo, self.hi[key]
-        s, known, opened = key
-        d = self.dist
-        sure = d.pessimistic(opened, s)
-        if sure == INF:             # outside the winning region
-            lo = hi = INF
-        elif self.cost_game:
-            lo = hi = sure
-        else:
-            closed = known & ~opened
-            hi = sure - self.payoff(closed)
-            lo = d.optimistic(closed, s) - self.payoff(closed)
-        self.lo[key], self.hi[key] = lo, hi
-        return lo, hi
+        if lo is None:
+            if self.cost_game:
+                lo = self.upper(key)
+            else:
+                s, known, opened = key
+                closed = known & ~opened
+                lo = self.dist.optimistic(closed, s) - self.payoff(closed)
+            self.lo[key] = lo
+        return lo
+
+    def upper(self, key: Key) -> float:
+        """The proven upper bound, first U = d_pess - B(K): the sure-edge plan costs d_pess,
+        and B only grows along a play. Computed only for vertices a test reaches (most
+        vertices are only ranked by L)."""
+        hi = self.hi.get(key)
+        if hi is None:
+            s, known, opened = key
+            sure = self.dist.pessimistic(opened, s)
+            if sure == INF:             # outside the winning region
+                hi = self.lo[key] = INF
+            else:
+                hi = sure - (0 if self.cost_game else self.payoff(known & ~opened))
+            self.hi[key] = hi
+        return hi
 
     # ----- the search --------------------------------------------------------------------
     def value(self, roots: list[Key], progress=None) -> float:
         """max over ``roots`` of V, with every root's proving moves remembered."""
-        b = max(self.bounds(v)[0] for v in roots)
+        b = max(self.lower(v) for v in roots)
         while b < INF:
-            for v in sorted(roots, key=lambda u: -self.bounds(u)[0]):
+            for v in sorted(roots, key=lambda u: -self.lower(u)):
                 r, _ = self.test(v, b)
                 if r > b:
                     b = r
@@ -96,9 +108,13 @@ class Game:
 
     def test(self, key: Key, b: float) -> tuple[float, bool]:
         """(r, clean): fail-soft answer to V(key) <= b; ``clean`` when no cycle cut decided it."""
-        lo, hi = self.bounds(key)
+        lo = self.lower(key)
+        if lo > b:
+            return lo, True
+        hi = self.upper(key)
         if hi <= b:
             return hi, True
+        lo = self.lo[key]               # (INF if U found the vertex losing)
         if lo > b:
             return lo, True
         outer = self.path.get(key)
@@ -121,7 +137,7 @@ class Game:
     def _expand(self, key: Key, b: float) -> tuple[float, bool]:
         ordered = []
         for w, t, outs in self.moves(key):
-            lows = [self.bounds(u)[0] for u in outs]
+            lows = [self.lower(u) for u in outs]
             ordered.append((w + max(lows), t, w, sorted(zip(lows, outs), reverse=True)))
         ordered.sort(key=lambda m: (m[0], m[1]))
         failed, clean = INF, True
