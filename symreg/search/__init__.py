@@ -33,6 +33,7 @@ from .bounds import INF, Distances
 from .bounded import bounded_evaluation
 from .evaluate import evaluate, key_of, knowledge
 from .game import Game, Key, OverBudget, initial
+from .tiebreak import TieBreak
 
 
 EVALUATION_BUDGET = 50_000_000
@@ -126,11 +127,15 @@ class SearchEngine:
         return self._symbolic().winnable if self.dist is None else self._winnable
 
     # ----- methods ---------------------------------------------------------------------------
-    def solve(self, method: Method) -> Solution:
+    def solve(self, method: Method, tie_break: str = "none") -> Solution:
         check_method(method)
         if self.dist is None or method == "paper":
             return self._delegate(method, self.fallback_reason
                                   or "Algorithm 1 iterates over every value layer")
+        if tie_break != "none" and method != "optimistic" and any(
+                e.cost == 0 for e in self.world.edges):
+            return self._delegate(method, "the tie-break's recursion needs every edge cost "
+                                  "positive (zero-cost edges)")
         start = time.perf_counter()
         if not self._winnable:
             return Solution(world=self.world.name, method=method, engine=self.name,
@@ -142,6 +147,8 @@ class SearchEngine:
         try:
             game = None if method == "optimistic" else self._search(method, stats)
             choose = game.choose if game else self._free_space_plan()
+            if game and tie_break != "none":
+                choose = self._tie_break(game, tie_break, stats)
             t1 = time.perf_counter()
             with self.progress.phase("exact evaluation"):
                 strategy, evaluation = self._evaluate(game, choose, stats)
@@ -158,10 +165,37 @@ class SearchEngine:
         if method == "exact" and evaluation.regret != stats["value"]:
             raise AssertionError(f"search value {stats['value']} but strategy regret "
                                  f"{evaluation.regret}")
+        score = stats.pop("tie_break_score", None)
+        if score is not None and score != (evaluation.worst_case_cost if tie_break == "worst-case"
+                                           else evaluation.best_case_cost):
+            raise AssertionError(f"tie-break score {score} but the strategy's {tie_break} "
+                                 f"cost differs")
         phases = dict(self.phases, synthesis=t1 - start, evaluation=t2 - t1)
         return Solution(world=self.world.name, method=method, engine=self.name, winnable=True,
                         evaluation=evaluation, strategy=strategy,
                         seconds=sum(phases.values()), stats=self._stats(dict(stats, phases=phases)))
+
+    def _tie_break(self, game: Game, order, stats: dict):
+        """The tie-broken strategy's moves (``tiebreak.py``), or the search's own strategy with
+        ``stats["tie_break"]`` saying why ties stay unbroken. The tie-break may cost about what
+        the search did: as many tests again, and a vertex for each vertex the search ranked
+        (dense worlds have a large part where many moves attain the value)."""
+        tests, vertices = max(FIRST_TRY, game.tests), max(10 * FIRST_TRY, len(game.lo))
+        tie, budget = TieBreak(game, order, vertices), game.budget
+        game.budget = game.tests + tests if budget is None else budget
+        try:
+            with self.progress.phase(f"tie-break: least {order} cost"):
+                stats["tie_break_score"] = tie.solve(self.roots)
+        except OverBudget:
+            if self.budget is not None:
+                raise
+            stats["tie_break"] = (f"none: ties among the moves that attain the regret value "
+                                  f"need more than {tests} tests or {vertices} vertices "
+                                  "(--engine symbolic breaks them)")
+            return game.choose
+        finally:
+            game.budget = budget
+        return tie.choose
 
     def _evaluate(self, game: Optional[Game], choose, stats: dict):
         """(strategy, its exact evaluation): vertex by vertex within the budget, else by the

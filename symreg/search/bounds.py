@@ -20,6 +20,7 @@ With them, for a vertex v = (x, q, K) of the regret game, d_opt - B(K) <= V(v) <
 from __future__ import annotations
 
 import heapq
+from array import array
 from functools import lru_cache
 
 from ..automaton import TaskAutomaton
@@ -69,7 +70,9 @@ class Distances:
             for p, w, d in preds:
                 if d >= 0:
                     self.door_back[d].append((s, p, w))
-        self._graphs: dict[int, object] = {}   # usable doors -> distances (lists, or A*'s memo)
+        self._graphs: dict[int, object] = {}   # usable doors -> distances (rows, or A*'s memo)
+        far = sum(w for edges in self.out for _, w, _ in edges) * nq + 1
+        self.far = far if far < 2**31 else None  # no distance reaches it: a row's INF
         everything, _ = self._backward(self.all_doors)    # A*'s heuristic
         plain, _ = self._backward(0)
         self.heuristic, self.plain = everything, plain
@@ -98,7 +101,8 @@ class Distances:
         if len(self.back) <= WHOLE_GRAPH:
             if entry is None:
                 entry = self._whole(usable)
-            return entry[0][s], entry[1][s]
+            d = entry[0][s]
+            return INF if d == self.far else d, entry[1][s]
         if entry is None:
             entry = self._graphs[usable] = {}
         return self._astar(entry, s, usable)
@@ -111,7 +115,7 @@ class Distances:
         while chain[-1] and chain[-1] not in self._graphs:
             chain.append(chain[-1] & (chain[-1] - 1))
         if chain[-1] not in self._graphs:
-            self._graphs[0] = self._backward(0)
+            self._graphs[0] = self._rows(*self._backward(0))
         dist, nxt = self._graphs[chain.pop()]
         nq, back = self.nq, self.back
         while chain:
@@ -120,7 +124,7 @@ class Distances:
             heap = [(dist[s] + w, p, s) for s, p, w in self.door_back[door]
                     if dist[s] + w < dist[p]]
             if heap:                        # else the door shortens nothing: share the lists
-                dist, nxt = list(dist), list(nxt)
+                dist, nxt = dist[:], nxt[:]
                 for d, p, s in heap:
                     if d < dist[p]:
                         dist[p], nxt[p] = d, s // nq
@@ -137,6 +141,14 @@ class Distances:
             self.searches += 1
             self._graphs[mask] = (dist, nxt)
         return dist, nxt
+
+    def _rows(self, dist: list, nxt: list):
+        """A distance row and a next-region row as machine integers where every distance fits
+        (the rows per usable-door set are most of the search's memory: half of it so)."""
+        if self.far is None:
+            return dist, nxt
+        return (array("i", [self.far if d == INF else d for d in dist]),
+                array("h" if len(self.out) < 2**15 else "i", nxt))
 
     def _astar(self, memo: dict, s: int, usable: int) -> tuple[float, int]:
         """A* from s to acceptance with the every-door-open distance as its (consistent)

@@ -1,0 +1,86 @@
+"""The tie-break among the strategies that attain the value at every vertex, by search.
+
+The set S* and the two orders are defined in ``docs/design.md`` ("Tie-break"). Here, over the
+vertices S* can reach from the start: the exact value V(v) from the game's memo of proven
+bounds (one MTD(f) per vertex, most of its tests already answered), the attaining moves by one
+null-window test per outcome (V(u) <= V(v) - w), and the tie-break's score by a depth-first
+recursion over attaining moves only:
+
+- worst case: W(v) = min over attaining moves of w + max W(outcomes); no strategy's worst case
+  is below d_pess (the world closing every unknown door), which prunes moves;
+- best case: C(v) = min over attaining moves of w + min C(outcomes), pruned by d_opt.
+
+Remaining ties go to the smallest region index, as in the other engines. With every edge cost
+positive an attaining move lowers V, so the recursion cannot revisit a vertex; worlds with
+zero-cost edges go to the symbolic engine. The work grows with the part of the arena where
+many moves attain the value; past a budget of vertices the engine says it did not break ties.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from .bounds import INF
+from .game import Game, Key, OverBudget
+
+Order = Literal["worst-case", "best-case"]
+
+
+class TieBreak:
+    def __init__(self, game: Game, order: Order, budget: int):
+        self.game, self.dist = game, game.dist
+        self.worst = order == "worst-case"
+        self.left = budget
+        self.value: dict[Key, float] = {}
+        self.score: dict[Key, float] = {}
+        self.choice: dict[Key, int] = {}
+
+    def choose(self, key: Key) -> int:
+        """The tie-broken move where the recursion chose one, else the game's."""
+        t = self.choice.get(key)
+        return self.game.choose(key) if t is None else t
+
+    def solve(self, roots: list[Key]) -> float:
+        """The tie-break's score at the start: the max over ``roots`` (worst case) or the min
+        (best case); raises OverBudget."""
+        scores = [self._score(v) for v in roots]
+        return max(scores) if self.worst else min(scores)
+
+    def _exact(self, key: Key) -> float:
+        v = self.value.get(key)
+        if v is None:
+            lo, hi = self.game.bounds(key)
+            v = self.value[key] = hi if lo == hi else self.game.value([key])
+        return v
+
+    def _bound(self, key: Key) -> float:
+        """No strategy's score from ``key`` is below this."""
+        s, known, opened = key
+        if self.worst:
+            return self.dist.pessimistic(opened, s)
+        return self.dist.optimistic(known & ~opened, s)
+
+    def _score(self, key: Key) -> float:
+        score = self.score.get(key)
+        if score is not None:
+            return score
+        if key[0] % self.dist.nq in self.dist.accepting:
+            self.score[key] = 0
+            return 0
+        self.left -= 1
+        if self.left < 0:
+            raise OverBudget
+        value, game, pick = self._exact(key), self.game, max if self.worst else min
+        moves = []
+        for w, t, outs in game.moves(key):
+            if all(game.test(u, value - w)[0] <= value - w for u in outs):
+                moves.append((w + pick(self._bound(u) for u in outs), t, w, outs))
+        best, choice = INF, -1
+        for bound, t, w, outs in sorted(moves, key=lambda m: (m[0], m[1])):
+            if bound > best or (bound == best and t > choice):
+                break
+            score = w + pick(self._score(u) for u in outs)
+            if score < best or (score == best and t < choice):
+                best, choice = score, t
+        self.score[key], self.choice[key] = best, choice
+        return best
