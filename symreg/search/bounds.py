@@ -94,6 +94,20 @@ class Distances:
         """The next region of the sure-edge plan at s (-1: none)."""
         return self._at(opened, s)[1]
 
+    def path_doors(self, usable: int, s: int) -> int:
+        """The doors on the shortest path from s over the doors ``usable``."""
+        doors, nq = 0, self.nq
+        while s % nq not in self.accepting:
+            t = self._at(usable, s)[1]
+            if t < 0:
+                break
+            x, q = divmod(s, nq)
+            door = next(door for u, _, door in self.out[x] if u == t)
+            if door >= 0:
+                doors |= 1 << door
+            s = t * nq + self.step[q][t]
+        return doors
+
     def _at(self, usable: int, s: int) -> tuple[float, int]:
         """(distance to acceptance, next region) at s over the plain edges and the doors in
         ``usable``: small product graphs get every state at once, large ones an A* per state."""

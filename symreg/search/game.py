@@ -40,6 +40,8 @@ class Game:
         self.hi: dict[Key, float] = {}
         self.move: dict[Key, int] = {}     # the move proving ``hi``, where it beats the plan
         self.path: dict[Key, float] = {}   # the vertices being tested, with their thresholds
+        self.probed: set[Key] = set()
+        self.probe = not self.cost_game and not dist.binding
         self.checkpoint, self.budget = checkpoint, budget
         self.tests = 0
 
@@ -60,10 +62,11 @@ class Game:
 
     def lower(self, key: Key) -> float:
         """The proven lower bound, first L = d_opt - B(K): in T_opt(K) no play costs less than
-        d_opt, and it ends knowing less than T_opt(K), so with B(K_end) <= B(K). Closing, in
-        addition, each unknown door of the optimistic path (other completions T, d_T - B(T))
-        tightens L but costs more distances than it saves (8x8 city, 49 doors: 45 s vs 33 s).
-        In the cost game L = U: the world that closes every unknown door costs d_pess."""
+        d_opt, and it ends knowing less than T_opt(K), so with B(K_end) <= B(K). Other
+        completions tighten it for the vertices a test expands (``_closing``); for every
+        vertex ranked they cost more distances than they save (8x8 city, 49 doors: 45 s
+        against 33 s). In the cost game L = U: the world that closes every unknown door
+        costs d_pess."""
         lo = self.lo.get(key)
         if lo is None:
             if self.cost_game:
@@ -89,6 +92,17 @@ class Game:
                 hi = sure - (0 if self.cost_game else self.payoff(known & ~opened))
             self.hi[key] = hi
         return hi
+
+    def _closing(self, key: Key) -> float:
+        """L again, before a vertex is expanded, in the completion that closes every unknown
+        door of its optimistic path (any completion T gives d_T - B(T)): a quarter to a
+        third fewer tests on dense cities (8x8, 49 doors: 149 k against 198 k; 9x9 with 64,
+        seed 3: 228 s against 288 s). Not where B needs the winning-move restriction: there
+        each B is a search of its own (corridor rooms 16 / 24: 2.1 s against 1.6 s)."""
+        s, known, opened = key
+        d, closed = self.dist, known & ~opened
+        doors = d.path_doors(d.all_doors & ~closed, s) & ~known
+        return d.optimistic(closed | doors, s) - self.payoff(closed | doors) if doors else -INF
 
     # ----- the search --------------------------------------------------------------------
     def value(self, roots: list[Key], progress=None) -> float:
@@ -117,6 +131,11 @@ class Game:
         lo = self.lo[key]               # (INF if U found the vertex losing)
         if lo > b:
             return lo, True
+        if self.probe and key not in self.probed:
+            self.probed.add(key)
+            lo = self.lo[key] = max(lo, self._closing(key))
+            if lo > b:
+                return lo, True
         outer = self.path.get(key)
         if outer is not None and outer <= b:    # back on a zero-cost cycle
             return b + 1, False
