@@ -21,6 +21,7 @@ from .strategy import read as read_strategy
 from .strategy import save
 from .symbolic.backend import bdd_limit
 from .report import format_comparison, format_run, format_solution, format_summary
+from .engine import TIE_BREAKS
 from .solve import (ENGINES, METHODS, assigned_environment, compare_rows, make_engine, simulate,
                     simulate_strategy_file)
 
@@ -166,7 +167,7 @@ def _max_memory(args) -> int | None:
 def _solve(args) -> int:
     spec = _load(args.spec)
     engine = _engine(args, spec)
-    solution = engine.solve(args.method)
+    solution = engine.solve(args.method, args.tie_break)
     deadline.finished()
     if args.output and solution.strategy is not None:
         save(solution, engine, args.output)
@@ -185,7 +186,8 @@ def _simulate(args) -> int:
                                      args.backend)
         solution = None
     else:
-        solution, run = simulate(spec, env, args.method, _engine(args, spec))
+        solution, run = simulate(spec, env, args.method, _engine(args, spec),
+                                 tie_break=args.tie_break)
     deadline.finished()
     if run is None:
         print(format_solution(solution), file=sys.stderr)
@@ -228,7 +230,8 @@ def _compare(args) -> int:
     rows, stopped = [], None
     try:
         spec = _load(args.spec)
-        for row in compare_rows(spec, args.methods, _engine(args, spec)):
+        for row in compare_rows(spec, args.methods, _engine(args, spec),
+                                tie_break=args.tie_break):
             rows.append(row)
             deadline.report(row.to_json())
     except ResourceLimit as limit:  # keep the rows that finished, not the frames (BDDs)
@@ -369,6 +372,10 @@ def _engine_options(p: argparse.ArgumentParser, method: bool = True) -> None:
         p.add_argument("--method", choices=METHODS, default="exact",
                        help="exact: minimum regret (default); paper: the paper's Algorithm 1; "
                             "worst-case: min-max cost; optimistic: unknown doors assumed open")
+    p.add_argument("--tie-break", choices=TIE_BREAKS, default=None,
+                   help="among the strategies attaining the value of exact or worst-case at "
+                        "every vertex: the least worst-case cost (default), the least "
+                        "best-case cost, or none (the canonical one)")
     p.add_argument("--engine", choices=ENGINES, default="auto",
                    help="auto (default): search for door worlds, symbolic otherwise")
     p.add_argument("--backend", choices=("cudd", "autoref"), default="cudd",

@@ -18,6 +18,12 @@ if TYPE_CHECKING:
 
 Method = Literal["exact", "paper", "worst-case", "optimistic"]
 METHODS: tuple[Method, ...] = ("exact", "paper", "worst-case", "optimistic")
+TieBreak = Literal["worst-case", "best-case", "none"]
+TIE_BREAKS: tuple[TieBreak, ...] = ("worst-case", "best-case", "none")
+TIED_METHODS: tuple[Method, ...] = ("exact", "worst-case")
+"""The methods with a value function V whose attaining moves the tie-break ranges over
+(docs/design.md, "Tie-breaking"); ``paper`` breaks ties by its own eq. (14) rule and
+``optimistic`` replans a fixed-world shortest path at every knowledge, not a game value."""
 Vertex = tuple  # (region name, task stage, Knowledge)
 
 
@@ -45,8 +51,9 @@ class Engine(Protocol):
     def winnable(self) -> bool:
         """Whether some strategy guarantees the task in every world."""
 
-    def solve(self, method: Method) -> "Solution":
-        """A strategy of ``method`` and its exact evaluation (no strategy when not winnable)."""
+    def solve(self, method: Method, tie_break: Optional[TieBreak] = None) -> "Solution":
+        """A strategy of ``method`` and its exact evaluation (no strategy when not winnable);
+        ``tie_break`` as ``check_tie_break`` reads it."""
 
     def run(self, strategy: Strategy, actual: tuple[int, ...], name: str = "") -> "Run":
         """``strategy`` played in the world whose fact values are ``actual``."""
@@ -63,6 +70,24 @@ def check_method(method: str) -> Method:
     if method not in METHODS:
         raise SymregError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
     return method  # type: ignore[return-value]
+
+
+def check_tie_break(method: str, tie_break: Optional[str]) -> Optional[TieBreak]:
+    """The tie-break ``method`` uses: ``tie_break``, by default (None) "worst-case" for the
+    methods with a value function (``TIED_METHODS``) and None (not applicable) for the
+    others, which refuse one given explicitly (except "none")."""
+    from .errors import SymregError
+    if tie_break is not None and tie_break not in TIE_BREAKS:
+        raise SymregError(f"unknown tie-break {tie_break!r}; choose one of "
+                          f"{', '.join(TIE_BREAKS)}")
+    if method in TIED_METHODS:
+        return tie_break or "worst-case"
+    if tie_break not in (None, "none"):
+        rule = ("its own eq. (14) rule" if method == "paper"
+                else "its fixed-world plan's canonical rule")
+        raise SymregError(f"--tie-break {tie_break} applies to the methods "
+                          f"{' and '.join(TIED_METHODS)}; {method} breaks ties by {rule}")
+    return None
 
 
 def relation_by_play(strategy: Strategy, world, dfa, enc: "Encoding"):

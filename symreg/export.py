@@ -119,7 +119,8 @@ def export(file: StrategyFile, fmt: str) -> str | bytes:
     """The strategy in ``fmt``: text for dot/json/dddmp, bytes for svg."""
     doc = file.doc
     regret = doc["values"].get("regret")
-    title = f"{doc['world']}: {doc['method']} strategy, " + (
+    ties = f" (tie-break {file.tie_break})" if file.tie_break not in (None, "none") else ""
+    title = f"{doc['world']}: {doc['method']} strategy{ties}, " + (
         "does not guarantee the task" if regret is None else f"regret {regret}")
     if fmt == "dot":
         return _Diagram(file).dot(title)

@@ -83,6 +83,7 @@ class Solution:
     method: str
     engine: str
     winnable: bool
+    tie_break: Optional[str] = None  # engine.TieBreak, None where it does not apply
     evaluation: Optional[Evaluation] = None
     strategy: Optional["Strategy"] = field(default=None, repr=False)
     claimed_regret: Optional[float] = None
@@ -93,8 +94,8 @@ class Solution:
     def to_json(self) -> dict:
         ev = self.evaluation
         out: dict[str, Any] = {
-            "world": self.world, "method": self.method, "engine": self.engine,
-            "winnable": self.winnable,
+            "world": self.world, "method": self.method, "tie_break": self.tie_break,
+            "engine": self.engine, "winnable": self.winnable,
             "guarantees_task": ev.winning if ev else False,
             "regret": ev.regret if ev else None,
             "worst_case_cost": ev.worst_case_cost if ev else None,

@@ -12,7 +12,7 @@ from dataclasses import dataclass, replace
 from statistics import mean
 from typing import Iterable, Iterator, Optional
 
-from .engine import METHODS, Engine, check_method
+from .engine import METHODS, TIED_METHODS, Engine, check_method, check_tie_break
 from .errors import SymregError
 from .model import DOOR_VALUES, Environment, format_option
 from .parser import Spec
@@ -55,9 +55,13 @@ def _engine(spec: Spec, engine, backend: str) -> Engine:
     return make_engine(spec, engine, backend) if isinstance(engine, str) else engine
 
 
-def solve(spec: Spec, method: str = "exact", engine="auto", backend: str = "cudd") -> Solution:
-    """``engine`` is one of ``ENGINES`` or an engine made by ``make_engine``."""
-    return _engine(spec, engine, backend).solve(check_method(method))
+def solve(spec: Spec, method: str = "exact", engine="auto", backend: str = "cudd",
+          tie_break: Optional[str] = None) -> Solution:
+    """``engine`` is one of ``ENGINES`` or an engine made by ``make_engine``; ``tie_break``
+    (``engine.TieBreak``) picks among the strategies attaining the method's value, by default
+    the least worst case (``engine.check_tie_break``)."""
+    method = check_method(method)
+    return _engine(spec, engine, backend).solve(method, check_tie_break(method, tie_break))
 
 
 WITNESS = "witness"   # --env witness: the world where the strategy's regret is attained
@@ -157,52 +161,61 @@ class Comparison:
     environments: int
     failed_named: list[str]
     sample_seed: Optional[int] = None
+    seconds: float = 0.0   # the solution's, and the runs in the environments
+
 
     def to_json(self) -> dict:
         s = self.solution.to_json()
-        return {"method": self.method, "regret": s["regret"], "worst_case_cost": s["worst_case_cost"],
+        return {"method": self.method, "tie_break": s["tie_break"],
+                "regret": s["regret"], "worst_case_cost": s["worst_case_cost"],
                 "best_case_cost": s["best_case_cost"], "mean_cost": self.mean_cost,
                 "failures": self.failures, "environments": self.environments,
                 "sample_seed": self.sample_seed,
                 "failed_named_environments": self.failed_named,
-                "claimed_regret": s.get("claimed_regret"), "seconds": s["seconds"]}
+                "claimed_regret": s.get("claimed_regret"), "seconds": round(self.seconds, 4)}
 
 
 def compare(spec: Spec, methods: Iterable[str] = METHODS, engine="auto",
-            backend: str = "cudd", limit: int = 1000, seed: int = 0) -> list[Comparison]:
+            backend: str = "cudd", limit: int = 1000, seed: int = 0,
+            tie_break: Optional[str] = None) -> list[Comparison]:
     """Every method on one spec: exact regret, costs over every environment or a seeded
-    sample of ``limit`` of them."""
-    return list(compare_rows(spec, methods, engine, backend, limit, seed))
+    sample of ``limit`` of them; ``tie_break`` for the methods it applies to
+    (``engine.TIED_METHODS``)."""
+    return list(compare_rows(spec, methods, engine, backend, limit, seed, tie_break))
 
 
 def compare_rows(spec: Spec, methods: Iterable[str] = METHODS, engine="auto",
-                 backend: str = "cudd", limit: int = 1000,
-                 seed: int = 0) -> Iterator[Comparison]:
+                 backend: str = "cudd", limit: int = 1000, seed: int = 0,
+                 tie_break: Optional[str] = None) -> Iterator[Comparison]:
     """``compare`` one row at a time, so that a caller stopped by a time limit keeps the
-    rows that finished."""
+    rows that finished. A row's seconds count its runs in the environments too."""
     eng = _engine(spec, engine, backend)
     worlds, sample_seed = sample_environments(spec, limit, seed)
+    check_tie_break("exact", tie_break)   # a bad value is an error before any work
     for method in methods:
-        solution = solve(spec, method, eng)
+        solution = solve(spec, method, eng,
+                         tie_break=tie_break if method in TIED_METHODS else None)
         if solution.strategy is None:
-            yield Comparison(method, solution, None, 0, len(worlds), [], sample_seed)
+            yield Comparison(method, solution, None, 0, len(worlds), [], sample_seed,
+                             solution.seconds)
             continue
         start = time.perf_counter()
         runs = [eng.run(solution.strategy, w) for w in worlds]
         named = [eng.run(solution.strategy, e.values, e.name) for e in spec.world.environments]
         costs = [r.cost for r in runs if r.reached]
-        solution.stats["simulate_seconds"] = round(time.perf_counter() - start, 4)
         yield Comparison(method, solution, round(mean(costs), 3) if costs else None,
                          sum(not r.reached for r in runs), len(worlds),
-                         [r.environment for r in named if not r.reached], sample_seed)
+                         [r.environment for r in named if not r.reached], sample_seed,
+                         solution.seconds + time.perf_counter() - start)
 
 
 def simulate(spec: Spec, env: "str | Environment", method: str = "exact", engine="auto",
-             backend: str = "cudd") -> tuple[Solution, Optional[Run]]:
+             backend: str = "cudd", tie_break: Optional[str] = None
+             ) -> tuple[Solution, Optional[Run]]:
     """Run the method's strategy in ``env``: a named environment, ``witness`` or an
     ``Environment`` (e.g. from ``assigned_environment``)."""
     eng = _engine(spec, engine, backend)
-    solution = eng.solve(method)
+    solution = solve(spec, method, eng, tie_break=tie_break)
     if solution.strategy is None:
         return solution, None
     actual = _actual(spec, env, solution)

@@ -1,9 +1,9 @@
 """Strategies as files and as controllers: save once, run on the robot, read it.
 
 A strategy file is JSON (never pickle): a format version, a hash of the world's model, the
-BDD variable layout, the method and its exactly evaluated values, everything a controller
-needs to track the task stage without Spot (regions, labels, hidden facts, the automaton's
-step table), and three BDDs as a node table: ``moves`` S(x, q, K, x'), ``stop`` (accepting
+BDD variable layout, the method (and its tie-break when it is not "none", so that those files
+are as before) and its exactly evaluated values, everything a controller needs to track the
+task stage without Spot (regions, labels, hidden facts, the automaton's step table), and three BDDs as a node table: ``moves`` S(x, q, K, x'), ``stop`` (accepting
 vertices) and ``reachable`` (the vertices the strategy visits in some world; the exported
 diagram leaves the rest out). Node tables are built by Shannon expansion in the layout's variable order, so
 a file does not depend on the BDD package or on how it reordered.
@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
 
+from .engine import TIE_BREAKS, TIED_METHODS
 from .errors import StrategyFileError, SymregError
 from .files import write_atomic
 from .model import World
@@ -131,6 +132,7 @@ def dumps(solution, engine) -> str:
         "format": FORMAT, "version": VERSION,
         "world": world.name, "model_hash": model_hash(world), "model_parts": model_parts(world),
         "method": solution.method,
+        **({"tie_break": solution.tie_break} if solution.tie_break not in (None, "none") else {}),
         "values": {k: solution.to_json().get(k) for k in
                    ("regret", "worst_case_cost", "best_case_cost", "claimed_regret")},
         "layout": enc.layout.to_json(),
@@ -157,6 +159,12 @@ class StrategyFile:
     @property
     def method(self) -> str:
         return self.doc["method"]
+
+    @property
+    def tie_break(self) -> Optional[str]:
+        """How ties among the value-attaining strategies were broken; a file without the
+        field was made with none (the canonical strategy), as every file before it was."""
+        return self.doc.get("tie_break", "none" if self.method in TIED_METHODS else None)
 
     @property
     def layout(self) -> Layout:
@@ -294,6 +302,9 @@ def _inconsistency(doc: dict) -> Optional[str]:
     if not (isinstance(roots, dict) and sorted(roots) == list(ROOTS)
             and all(index(r, len(nodes) + 2) for r in roots.values())):
         return "its BDD roots are malformed"
+    if "tie_break" in doc and (doc["tie_break"] not in TIE_BREAKS
+                               or doc["method"] not in TIED_METHODS):
+        return f"its tie-break {doc['tie_break']!r} is not one a {doc['method']} strategy has"
     values = doc["values"]
     if not all(v is None or type(v) in (int, float) or v in ("inf", "-inf")
                for v in values.values()):

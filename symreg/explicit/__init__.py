@@ -9,7 +9,7 @@ from __future__ import annotations
 import time
 from typing import Optional
 
-from ..engine import Method, check_method, relation_by_play
+from ..engine import Method, TieBreak, check_method, check_tie_break, relation_by_play
 from ..parser import Spec
 from ..reason import unwinnable_reason
 from ..result import Run, Solution
@@ -48,19 +48,19 @@ class ExplicitEngine:
     def winnable(self) -> bool:
         return all(v in self.arena.winning for v in self.arena.initial)
 
-    def solve(self, method: Method) -> Solution:
-        check_method(method)
+    def solve(self, method: Method, tie_break: Optional[TieBreak] = None) -> Solution:
+        tie_break = check_tie_break(check_method(method), tie_break)
         start = time.perf_counter()
         stats = {"arena_vertices": len(self.arena.moves)}
         claimed = None
         if not self.winnable:
             return Solution(world=self.world.name, method=method, engine=self.name,
-                            winnable=False, reason=self.unwinnable_reason(),
+                            tie_break=tie_break, winnable=False, reason=self.unwinnable_reason(),
                             seconds=time.perf_counter() - start + self.build_seconds, stats=stats)
         if method == "exact":
-            table = exact(self.arena, self.best)
+            table = exact(self.arena, self.best, tie_break)
         elif method == "worst-case":
-            table = worst_case(self.arena)
+            table = worst_case(self.arena, tie_break)
         elif method == "optimistic":
             table = optimistic(self.arena)
         else:  # paper
@@ -73,7 +73,8 @@ class ExplicitEngine:
         stats["phases"] = {"arena": round(self.build_seconds, 4),
                            "solve": round(seconds - self.build_seconds, 4)}
         return Solution(world=self.world.name, method=method, engine=self.name, winnable=True,
-                        evaluation=evaluation, strategy=strategy, claimed_regret=claimed,
+                        tie_break=tie_break, evaluation=evaluation, strategy=strategy,
+                        claimed_regret=claimed,
                         seconds=seconds, stats=stats)
 
     def run(self, strategy, actual: tuple[int, ...], name: str = "") -> Run:

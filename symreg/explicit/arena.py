@@ -73,22 +73,26 @@ class Arena:
         return self.moves.keys()
 
     # ----- games ------------------------------------------------------------------------------
-    def minmax(self, payoff: Callable[[Vertex], float]) -> dict[Vertex, float]:
-        """Min-max shortest paths to the accepting vertices, with ``payoff`` on arrival.
+    def minmax(self, payoff: Callable[[Vertex], float], moves: Optional[dict] = None,
+               reveal: str = "all") -> dict[Vertex, float]:
+        """Min-max shortest paths to the accepting vertices, with ``payoff`` on arrival, over
+        ``moves`` (default: the arena's); with ``reveal`` "some" the environment cooperates
+        (min-min: a move is worth its cost plus its best outcome).
 
         A Dijkstra on the AND-OR graph (costs are non-negative): a move is valued once all its
-        outcomes are, an agent vertex by its first valued move. Vertices outside the winning
-        region keep the value infinity.
+        outcomes are (one, cooperatively), an agent vertex by its first valued move. Vertices
+        outside the winning region keep the value infinity.
         """
         value: dict[Vertex, float] = {}
         waiting: dict[tuple[Vertex, int], int] = {}
         parents: dict[Vertex, list[tuple[Vertex, int]]] = {}
         heap: list = []
-        for v, moves in self.moves.items():
+        moves = self.moves if moves is None else moves
+        for v, options in moves.items():
             if self.accepting(v):
                 heapq.heappush(heap, (payoff(v), self.order[v], v))
-            for i, m in enumerate(moves):
-                waiting[(v, i)] = len(set(m.outcomes))
+            for i, m in enumerate(options):
+                waiting[(v, i)] = len(set(m.outcomes)) if reveal == "all" else 1
                 for u in set(m.outcomes):
                     parents.setdefault(u, []).append((v, i))
         while heap:
@@ -99,14 +103,33 @@ class Arena:
             for p, j in parents.get(v, ()):
                 waiting[(p, j)] -= 1
                 if waiting[(p, j)] == 0 and p not in value:
-                    heapq.heappush(heap, (self.moves[p][j].cost + val, self.order[p], p))
+                    heapq.heappush(heap, (moves[p][j].cost + val, self.order[p], p))
         return {v: value.get(v, INF) for v in self.moves}
 
-    def strategy(self, value: dict[Vertex, float]) -> dict[Vertex, str]:
-        """The canonical strategy attaining ``value`` (see ``canonical``)."""
+    def strategy(self, value: dict[Vertex, float], tie_break: str = "none") -> dict[Vertex, str]:
+        """A strategy attaining ``value``, the value function V of a min-max game: with
+        ``tie_break`` "none" the canonical one (see ``canonical``); else, among the
+        strategies taking a move that attains V at every vertex and winning, the one whose
+        worst-case ("worst-case") or best-case ("best-case") cost to go is least at every
+        vertex: the min-max (min-min) game over the attaining moves, extracted by the same
+        canonical rule (docs/design.md, "Tie-breaking")."""
+        if tie_break == "none":
+            return self._canonical(value, self.moves, "all")
+        attaining = self.attaining(value)
+        reveal = "all" if tie_break == "worst-case" else "some"
+        return self._canonical(self.minmax(lambda v: 0, attaining, reveal), attaining, reveal)
+
+    def attaining(self, value: dict[Vertex, float]) -> dict[Vertex, tuple[Move, ...]]:
+        """The moves attaining ``value``: cost + the largest outcome value = the vertex's own
+        (none where the value is infinite; with zero-cost moves some of them loop)."""
+        return {v: tuple(m for m in moves if value[v] < INF
+                         and m.cost + max(value[u] for u in m.outcomes) == value[v])
+                for v, moves in self.moves.items()}
+
+    def _canonical(self, value, moves: dict, reveal: str) -> dict[Vertex, str]:
         return canonical(self.moves.keys(), value, self.accepting,
-                         lambda v: [(m.target, m.cost, m.outcomes) for m in self.moves[v]],
-                         self.world.region_index)
+                         lambda v: [(m.target, m.cost, m.outcomes) for m in moves[v]],
+                         self.world.region_index, reveal)
 
     @cached_property
     def winning(self) -> frozenset[Vertex]:
@@ -139,7 +162,7 @@ class Arena:
         return actual is None or all(k is None or k == a for k, a in zip(v[2], actual))
 
 
-def canonical(states, value, terminal, moves, index) -> dict:
+def canonical(states, value, terminal, moves, index, reveal: str = "all") -> dict:
     """The strategy the symbolic engine extracts from value layers, here from a value table.
 
     For each value c, the states of value c are ranked like the iterates of the layer's
@@ -147,8 +170,9 @@ def canonical(states, value, terminal, moves, index) -> dict:
     have a zero-cost move into ranks < j. A rank-0 state takes a positive-cost move attaining
     c, a rank-j state a zero-cost move into ranks < j; the smallest region index breaks ties.
     ``moves(s)`` gives (target, cost, successor states); a move is worth cost + the largest
-    successor value.
+    successor value, or with ``reveal`` "some" (a cooperative game) the least.
     """
+    outcomes = any if reveal == "some" else all
     by_value: dict[float, list] = {}
     for s in states:
         if value[s] < INF:
@@ -160,7 +184,7 @@ def canonical(states, value, terminal, moves, index) -> dict:
         choice = {}
         for s in layer:
             good = [(index[t], t) for t, w, succ in moves(s)
-                    if w > 0 and all(value[u] <= c - w for u in succ)]
+                    if w > 0 and outcomes(value[u] <= c - w for u in succ)]
             if good:
                 choice[s] = min(good)[1]
         done.update(s for s in by_value[c] if terminal(s) or s in choice)
@@ -170,7 +194,7 @@ def canonical(states, value, terminal, moves, index) -> dict:
             step = {}
             for s in pending:
                 good = [(index[t], t) for t, w, succ in moves(s)
-                        if w == 0 and all(u in done or value[u] < c for u in succ)]
+                        if w == 0 and outcomes(u in done or value[u] < c for u in succ)]
                 if good:
                     step[s] = min(good)[1]
             if not step:

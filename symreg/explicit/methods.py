@@ -2,6 +2,7 @@
 
 - ``exact``: the min-max game with terminal payoff -B(K) (docs/design.md, Fact 2): minimum regret;
 - ``worst-case``: the min-max game with payoff 0 (the standard game-based planner);
+  both break ties among the moves attaining their value as ``Arena.strategy`` says;
 - ``optimistic``: free-space assumption, replanning at every vertex as if unknown doors were
   open (and unknown successor patterns allowed every successor);
 - ``paper``: Algorithm 1 of the paper, in ``paper.py``.
@@ -19,12 +20,12 @@ from .evaluate import BestResponse
 Table = dict[Vertex, Optional[str]]
 
 
-def exact(arena: Arena, best: BestResponse) -> Table:
-    return arena.strategy(arena.minmax(lambda v: -best(v[2])[0]))
+def exact(arena: Arena, best: BestResponse, tie_break: str = "none") -> Table:
+    return arena.strategy(arena.minmax(lambda v: -best(v[2])[0]), tie_break)
 
 
-def worst_case(arena: Arena) -> Table:
-    return arena.strategy(arena.minmax(lambda v: 0))
+def worst_case(arena: Arena, tie_break: str = "none") -> Table:
+    return arena.strategy(arena.minmax(lambda v: 0), tie_break)
 
 
 def optimistic(arena: Arena) -> Table:

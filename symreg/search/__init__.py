@@ -18,7 +18,7 @@ import time
 from functools import lru_cache
 from typing import Optional
 
-from ..engine import Method, check_method, relation_by_play
+from ..engine import Method, check_method, check_tie_break, relation_by_play
 from ..errors import ResourceLimit
 from ..explicit.methods import optimistic_plan
 from ..model import CLOSED, World
@@ -127,19 +127,19 @@ class SearchEngine:
         return self._symbolic().winnable if self.dist is None else self._winnable
 
     # ----- methods ---------------------------------------------------------------------------
-    def solve(self, method: Method, tie_break: str = "none") -> Solution:
-        check_method(method)
+    def solve(self, method: Method, tie_break: Optional[str] = None) -> Solution:
+        tie_break = check_tie_break(check_method(method), tie_break)
         if self.dist is None or method == "paper":
             return self._delegate(method, self.fallback_reason
-                                  or "Algorithm 1 iterates over every value layer")
-        if tie_break != "none" and method != "optimistic" and any(
-                e.cost == 0 for e in self.world.edges):
+                                  or "Algorithm 1 iterates over every value layer",
+                                  tie_break=tie_break)
+        if tie_break not in (None, "none") and any(e.cost == 0 for e in self.world.edges):
             return self._delegate(method, "the tie-break's recursion needs every edge cost "
-                                  "positive (zero-cost edges)")
+                                  "positive (zero-cost edges)", tie_break=tie_break)
         start = time.perf_counter()
         if not self._winnable:
             return Solution(world=self.world.name, method=method, engine=self.name,
-                            winnable=False, reason=self.unwinnable_reason(),
+                            tie_break=tie_break, winnable=False, reason=self.unwinnable_reason(),
                             seconds=sum(self.phases.values()), stats=self._stats({}))
         stats: dict = {}
         limit = sys.getrecursionlimit()
@@ -155,12 +155,12 @@ class SearchEngine:
         except OverBudget:
             tried = sum(self.phases.values()) + time.perf_counter() - start
             return self._delegate(method, f"the first try ran past its budget of {self.budget} "
-                                  "tests or its vertex-by-vertex evaluation", tried)
+                                  "tests or its vertex-by-vertex evaluation", tried, tie_break)
         finally:
             sys.setrecursionlimit(limit)
         if evaluation is None:
             return self._delegate(method, "the free-space plan visits too many knowledge "
-                                  "states to evaluate them one by one")
+                                  "states to evaluate them one by one", tie_break=tie_break)
         t2 = time.perf_counter()
         if method == "exact" and evaluation.regret != stats["value"]:
             raise AssertionError(f"search value {stats['value']} but strategy regret "
@@ -171,13 +171,16 @@ class SearchEngine:
             raise AssertionError(f"tie-break score {score} but the strategy's {tie_break} "
                                  f"cost differs")
         phases = dict(self.phases, synthesis=t1 - start, evaluation=t2 - t1)
+        if "ties_unbroken" in stats:
+            tie_break = "none"
         return Solution(world=self.world.name, method=method, engine=self.name, winnable=True,
-                        evaluation=evaluation, strategy=strategy,
+                        tie_break=tie_break, evaluation=evaluation, strategy=strategy,
                         seconds=sum(phases.values()), stats=self._stats(dict(stats, phases=phases)))
 
     def _tie_break(self, game: Game, order, stats: dict):
         """The tie-broken strategy's moves (``tiebreak.py``), or the search's own strategy with
-        ``stats["tie_break"]`` saying why ties stay unbroken. The tie-break may cost about what
+        ``stats["ties_unbroken"]`` saying why ties stay unbroken (the solution's tie-break
+        is then "none"). The tie-break may cost about what
         the search did: as many tests again, and a vertex for each vertex the search ranked
         (dense worlds have a large part where many moves attain the value)."""
         tests, vertices = max(FIRST_TRY, game.tests), max(10 * FIRST_TRY, len(game.lo))
@@ -189,9 +192,9 @@ class SearchEngine:
         except OverBudget:
             if self.budget is not None:
                 raise
-            stats["tie_break"] = (f"none: ties among the moves that attain the regret value "
-                                  f"need more than {tests} tests or {vertices} vertices "
-                                  "(--engine symbolic breaks them)")
+            stats["ties_unbroken"] = (f"ties among the moves that attain the regret value "
+                                      f"need more than {tests} tests or {vertices} vertices "
+                                      "(--engine symbolic breaks them)")
             return game.choose
         finally:
             game.budget = budget
@@ -218,9 +221,10 @@ class SearchEngine:
         strategy, stats["evaluation"] = self._as_bdd(game), "symbolic"
         return strategy, self._symbolic().evaluate(strategy)
 
-    def _delegate(self, method: Method, reason: str, tried: float = 0.0) -> Solution:
+    def _delegate(self, method: Method, reason: str, tried: float = 0.0,
+                  tie_break: Optional[str] = None) -> Solution:
         """The symbolic engine's solution; ``tried``: seconds of a first try, counted in."""
-        solution = self._symbolic().solve(method)
+        solution = self._symbolic().solve(method, tie_break)
         solution.stats["fallback"] = f"symbolic engine: {reason}"
         if tried:
             solution.seconds += tried

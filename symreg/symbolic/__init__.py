@@ -6,7 +6,7 @@ from __future__ import annotations
 import time
 from typing import Optional
 
-from ..engine import Method, check_method, relation_by_play
+from ..engine import Method, TieBreak, check_method, check_tie_break, relation_by_play
 from ..parser import Spec
 from ..play import play
 from ..progress import SILENT, Progress
@@ -17,7 +17,7 @@ from .backend import Backend
 from .best import best_response
 from .encoding import Encoding
 from .evaluate import evaluate
-from .layers import attractor, extract, value_layers
+from .layers import attaining, attractor, extract, value_layers
 from .paper import algorithm1
 
 
@@ -84,50 +84,73 @@ class SymbolicEngine:
         return (lambda c: acc), [0]
 
     # ----- methods ---------------------------------------------------------------------------
-    def solve(self, method: Method) -> Solution:
+    def solve(self, method: Method, tie_break: Optional[TieBreak] = None) -> Solution:
+        tie_break = check_tie_break(check_method(method), tie_break)
         with self.bdd.guard():
-            return self._solve(check_method(method))
+            return self._solve(method, tie_break)
 
-    def _solve(self, method: str) -> Solution:
+    def _solve(self, method: str, tie_break: Optional[str]) -> Solution:
         start = time.perf_counter()
         if not self.winnable:
             return Solution(world=self.world.name, method=method, engine=self.name,
-                            winnable=False, reason=self.unwinnable_reason(),
+                            tie_break=tie_break, winnable=False, reason=self.unwinnable_reason(),
                             seconds=sum(self.phases.values()), stats=self._stats({}))
-        unit = "iterations" if method == "paper" else "layers"
-        with self.progress.phase(f"{method} strategy: {SYNTHESIS[method]}", unit=unit):
-            relation, claimed, extra = self._synthesize(method)
+        relation, claimed, extra = self._synthesize(method, tie_break)
         t1 = time.perf_counter()
         strategy = SymbolicStrategy(self.enc, relation)
         evaluation = self.evaluate(strategy)
         t2 = time.perf_counter()
         phases = dict(self.phases, synthesis=t1 - start, evaluation=t2 - t1)
         return Solution(world=self.world.name, method=method, engine=self.name, winnable=True,
-                        evaluation=evaluation, strategy=strategy, claimed_regret=claimed,
-                        seconds=sum(phases.values()), stats=self._stats(dict(extra, phases=phases)))
+                        tie_break=tie_break, evaluation=evaluation, strategy=strategy,
+                        claimed_regret=claimed, seconds=sum(phases.values()),
+                        stats=self._stats(dict(extra, phases=phases)))
 
-    def _synthesize(self, method: str) -> tuple:
+    def _synthesize(self, method: str, tie_break: Optional[str]) -> tuple:
         """(strategy relation, the paper's claimed regret or None, statistics)."""
         layer = self.progress.layer
+        phase = self.progress.phase(f"{method} strategy: {SYNTHESIS[method]}",
+                                    unit="iterations" if method == "paper" else "layers")
         if method in ("exact", "worst-case"):
             terminal, values = (self.regret_terminal() if method == "exact"
                                 else self._cost_terminal())
-            layers = value_layers(self.arena, terminal, values, stop=self.initial, progress=layer)
-            return extract(self.arena, layers), None, {"layers": len(layers.values)}
+            with phase:
+                layers = value_layers(self.arena, terminal, values, stop=self.initial,
+                                      progress=layer)
+            relation = (extract(self.arena, layers) if tie_break == "none"
+                        else self._tie_broken(layers, tie_break))
+            return relation, None, {"layers": len(layers.values)}
         if method == "optimistic":
             terminal, values = self._cost_terminal()
             moves = self.arena.optimistic_moves
-            layers = value_layers(self.arena, terminal, values, reveal="none", moves=moves,
-                                  progress=layer)
+            with phase:
+                layers = value_layers(self.arena, terminal, values, reveal="none", moves=moves,
+                                      progress=layer)
             relation = extract(self.arena, layers, reveal="none", moves=moves)
             relation &= self.bdd.exist(list(self.enc.layout.qp), self.arena.every_move)
             return relation, None, {"layers": len(layers.values)}
         if method == "paper":
-            result = algorithm1(self.arena, self.initial, progress=self.progress.round)
+            with phase:
+                result = algorithm1(self.arena, self.initial, progress=self.progress.round)
             return result.relation, result.claimed_regret, {
                 "iterations": result.iterations, "converged": result.converged,
                 "layers": result.layers}
         raise AssertionError(method)  # checked by solve
+
+    def _tie_broken(self, layers, tie_break: str):
+        """Among the strategies that take a move attaining the layers' value at every vertex
+        and win, the one least in worst-case ("worst-case": the min-max cost layers over the
+        attaining moves) or best-case cost ("best-case": the cooperative cost layers, every
+        one of them: a play may leave the best outcome's value for a larger one), extracted
+        like any layers (docs/design.md, "Tie-breaking"; ``explicit.Arena.strategy``)."""
+        reveal = "all" if tie_break == "worst-case" else "some"
+        moves = attaining(self.arena, layers)
+        acc = self.enc.accepting
+        with self.progress.phase(f"tie-break: {tie_break} cost layers"):
+            costs = value_layers(self.arena, lambda c: acc, [0], reveal=reveal, moves=moves,
+                                 stop=self.initial if reveal == "all" else None,
+                                 progress=self.progress.layer)
+        return extract(self.arena, costs, reveal=reveal, moves=moves)
 
     def _stats(self, extra: dict) -> dict:
         stats = {"b_method": self.best.method if self.best else None,

@@ -168,6 +168,21 @@ def extract(arena: SymbolicArena, layers: Layers, reveal: RevealMode = "all", mo
     return s
 
 
+def attaining(arena: SymbolicArena, layers: Layers) -> dict:
+    """The moves attaining the value function of ``layers`` (a min-max game over the arena's
+    moves): Att_w = U_c (D_c - D_prev) & Move_w & every outcome in D_{c-w}, by cost w, over
+    (x, q, K, x', q'). Zero-cost moves that stay inside D_c attain too (they may loop)."""
+    bdd = arena.enc.bdd
+    out = {w: bdd.false for w in arena.moves}
+    for i, c in enumerate(layers.values):
+        new = layers.sets[i] & ~layers.sets[i - 1] if i else layers.sets[i]
+        for w in arena.moves:
+            j = bisect.bisect_right(layers.values, c - w)
+            if j:
+                out[w] |= new & arena.into_target(layers.targets[j - 1], w)
+    return out
+
+
 def determinize(enc, s):
     """Keep, for each (x, q, K), only the smallest x' code that ``s`` allows."""
     bdd = enc.bdd
