@@ -187,6 +187,56 @@ def shortcut_world(rng, max_regions: int = 5, max_doors: int = 3) -> World:
     return World("shortcut", regions, "r0", edge_list, doors, tuple(patterns), rng.choice(SHORTCUT_TASKS))
 
 
+def grid_world(rng, max_doors: int = 4) -> World:
+    """A small grid (2x2 to 3x3) with mostly unit costs (some 0 and 2), a known spanning tree,
+    two-way doors on up to ``max_doors`` other streets, one or two goal cells (``a``) and, half
+    of the time, one cell with successor patterns: many equally good routes, so that the
+    strategies attaining a value differ in their worst and best cases (tie-breaking)."""
+    w, h = rng.choice([(2, 2), (2, 3), (3, 3), (2, 4)])
+    cells = [(x, y) for y in range(h) for x in range(w)]
+
+    def name(c: tuple[int, int]) -> str:
+        return f"c{c[0]}{c[1]}"
+
+    goals = set(rng.sample(cells[1:], rng.choice([1, 1, 2])))
+    regions = tuple(Region(name(c), frozenset({"a"} if c in goals else ())) for c in cells)
+    streets = [(a, b) for a in cells for b in cells
+               if a < b and abs(a[0] - b[0]) + abs(a[1] - b[1]) == 1]
+    rng.shuffle(streets)
+    tree = {c: c for c in cells}
+
+    def root(c):
+        while tree[c] != c:
+            c = tree[c]
+        return c
+
+    edges: list[Edge] = []
+    doors: list[Door] = []
+    for a, b in streets:
+        cost = rng.choice([1, 1, 1, 1, 2, 0])
+        if root(a) != root(b):
+            tree[root(a)] = root(b)
+            door = None
+        elif rng.random() < 0.8 and len(doors) < max_doors:
+            door = f"d{len(doors)}"
+            doors.append(Door(door, frozenset()))
+        else:
+            continue
+        edges += [Edge(name(a), name(b), cost, door), Edge(name(b), name(a), cost, door)]
+    patterns = []
+    free = [name(c) for c in cells[1:] if c not in goals
+            and not any(e.door and e.source == name(c) for e in edges)]
+    if free and rng.random() < 0.5:
+        x = rng.choice(free)
+        out = sorted(e.target for e in edges if e.source == x)
+        options = {frozenset(rng.sample(out, rng.randint(1, len(out)))) for _ in range(3)}
+        options.add(frozenset(out))
+        if len(options) > 1:
+            patterns.append(Pattern(x, tuple(sorted(options, key=sorted))))
+    return World("grid", regions, name(cells[0]), tuple(edges), tuple(doors), tuple(patterns),
+                 "F a")
+
+
 # ----- named worlds ----------------------------------------------------------------------------
 # Small worlds with hand-derived values (checked on every engine in test_engine_suite.py, and
 # against the brute force in test_explicit.py).
@@ -304,3 +354,46 @@ edge s -> goal cost 7
 task "F a"
 """,
 }
+
+
+# Two strategies of the same minimum regret 4 with worst cases 20 and 18 (issue 13): the
+# user's warehouse. The derivation is in test_tie_break.py.
+WAREHOUSE = """\
+# Aisle A is one-way for robots (a1 -> a2 -> a3), aisle B is two-way.
+# The sorter's exit gates follow one of three daily patterns, seen only at the sorter.
+world warehouse
+region dock : dock
+region j1
+region a1
+region a2
+region a3
+region b1
+region b2
+region j2
+region rack_a : item
+region rack_b : item
+region sorter
+region pack : packing
+region returns
+start dock
+edge dock <-> j1 cost 1
+edge j1 -> a1 cost 1
+edge a1 -> a2 cost 1
+edge a2 -> a3 cost 1
+edge a3 -> j2 cost 1
+edge j1 <-> b1 cost 2
+edge b1 <-> b2 cost 2
+edge b2 <-> j2 cost 2
+edge b2 <-> rack_b cost 1
+door rack_a_gate : a2 <-> rack_a cost 1 seen at a1
+edge j2 <-> sorter cost 1
+edge sorter -> pack cost 1
+edge sorter -> returns cost 1
+edge returns -> pack cost 4
+successors sorter : {pack, j2} | {returns, j2} | {j2}
+edge j2 <-> returns cost 3
+task "F (item & F packing)"
+environment good_day { sorter = 1, rack_a_gate open }
+environment returns_day default closed { sorter = {returns, j2} }
+environment jammed default open { sorter = 3 }
+"""

@@ -1,0 +1,258 @@
+"""Tie-breaking among the strategies that attain the method's value (issue 13, item 16).
+
+S* is the set the tie-break ranges over (docs/design.md, "Tie-breaking"): the positional
+strategies that take a move attaining V at every vertex of finite value and win. On random
+worlds with zero-cost edges and successor patterns: both engines give the same strategy for
+every tie-break; the method's own value (regret for exact, worst case for worst-case) does not
+depend on it; and a brute force over S* (every attaining strategy, judged by simulation in
+every world) finds the engine's worst case (best case) as the least over its winning members.
+"""
+
+from __future__ import annotations
+
+import json
+import random
+from collections import Counter
+
+import pytest
+from hypothesis import HealthCheck, assume, event, given, settings
+from hypothesis import strategies as st
+
+from bruteforce import BruteForce
+from symreg.cli import main
+from symreg.engine import TIE_BREAKS
+from symreg.errors import SymregError
+from symreg.explicit import ExplicitEngine
+from symreg.explicit.arena import INF
+from symreg.parser import parse
+from symreg.printer import to_srg
+from symreg.search import SearchEngine
+from symreg.solve import compare, solve
+from symreg.strategy import read
+from symreg.symbolic import SymbolicEngine
+from test_engines import outcome, reached
+from worlds import WAREHOUSE, grid_world, worlds
+
+TIED = ("exact", "worst-case")
+# small costs (0 included) make ties and zero-cost cycles common
+RANDOM = st.booleans().flatmap(lambda chain: worlds(max_regions=5, max_doors=2, max_cost=2,
+                                                    max_environments=0, chain=chain))
+
+
+class TooMany(Exception):
+    pass
+
+
+def value_function(engine: ExplicitEngine, method: str) -> dict:
+    """V over the arena: regret-to-go (exact) or worst-case cost-to-go (worst-case)."""
+    arena = engine.arena
+    if method == "exact":
+        return arena.minmax(lambda v: -engine.best(v[2])[0])
+    return arena.minmax(lambda v: 0)
+
+
+def attaining_strategies(arena, value, cap: int = 3000):
+    """Every positional strategy taking an attaining move (cost + max outcome value = value)
+    at each vertex it reaches from the start, as tables on those vertices."""
+    def attaining(v):
+        return [m for m in arena.moves[v]
+                if m.cost + max(value[u] for u in m.outcomes) == value[v]]
+
+    found = []
+
+    def extend(table: dict, todo: list) -> None:
+        while todo and (todo[-1] in table or arena.accepting(todo[-1])):
+            todo = todo[:-1]
+        if not todo:
+            found.append(dict(table))
+            if len(found) > cap:
+                raise TooMany
+            return
+        v, rest = todo[-1], todo[:-1]
+        for m in attaining(v):
+            table[v] = m.target
+            extend(table, rest + list(m.outcomes))
+            del table[v]
+
+    extend({}, list(arena.initial))
+    return found
+
+
+def check_tie_breaks(spec) -> list[str]:
+    explicit = ExplicitEngine(spec)
+    symbolic = SymbolicEngine(spec)
+    events = []
+    for method in TIED:
+        solutions = {}
+        for tie_break in TIE_BREAKS:
+            ref = explicit.solve(method, tie_break)
+            got = symbolic.solve(method, tie_break)
+            assert ref.tie_break == got.tie_break == tie_break
+            assert outcome(got) == outcome(ref), (method, tie_break, to_srg(spec.world))
+            solutions[tie_break] = ref
+            if ref.strategy is None:
+                continue
+            assert ref.evaluation.winning   # a member of S*
+            assert got.evaluation.witness == ref.evaluation.witness, (method, tie_break)
+            for v in reached(explicit, ref.strategy.choose):
+                assert got.strategy.choose(v) == ref.strategy.choose(v), (method, tie_break, v)
+        if not explicit.winnable:
+            return ["not winnable"]
+        own = "regret" if method == "exact" else "worst_case_cost"
+        assert len({getattr(s.evaluation, own) for s in solutions.values()}) == 1
+        # the brute force over S*
+        value = value_function(explicit, method)
+        try:
+            members = attaining_strategies(explicit.arena, value)
+        except TooMany:
+            events.append("too many attaining strategies")
+            continue
+        brute = BruteForce(spec.world, spec.automaton)
+        verdicts = [brute.judge(table.get) for table in members]
+        winning = [v for v in verdicts if v.winning]
+        assert winning, "the canonical strategy is an attaining strategy that wins"
+        if method == "exact":
+            assert {v.regret for v in winning} == {solutions["none"].evaluation.regret}
+        else:
+            assert {v.worst_case_cost for v in winning} == {
+                solutions["none"].evaluation.worst_case_cost}
+        assert min(v.worst_case_cost for v in winning) == \
+            solutions["worst-case"].evaluation.worst_case_cost
+        assert min(v.best_case_cost for v in winning) == \
+            solutions["best-case"].evaluation.best_case_cost
+        events.append(f"{len(members)} attaining, {len(members) - len(winning)} losing")
+        if solutions["worst-case"].evaluation.worst_case_cost < \
+                solutions["none"].evaluation.worst_case_cost:
+            events.append(f"{method}: worst-case tie-break lowers the worst case")
+        if solutions["best-case"].evaluation.best_case_cost < \
+                solutions["none"].evaluation.best_case_cost:
+            events.append(f"{method}: best-case tie-break lowers the best case")
+    return events
+
+
+@settings(max_examples=150, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(RANDOM)
+def test_random_worlds(world):
+    spec = parse(to_srg(world), "random.srg")
+    assume(spec.world.environment_count <= 64)
+    for e in check_tie_breaks(spec):
+        event(e if "attaining" not in e else ("some attaining strategy loses" if
+                                              not e.endswith(" 0 losing") else "all win"))
+    event("zero-cost edges" if any(e.cost == 0 for e in world.edges) else "no zero-cost edge")
+    event("patterns" if world.patterns else "doors only")
+
+
+def test_grid_worlds():
+    """Seeded small grids with unit costs: unlike the random worlds, some of them have ties
+    that the tie-break resolves better than the canonical rule."""
+    seen: Counter[str] = Counter()
+    for seed in range(300):
+        spec = parse(to_srg(grid_world(random.Random(seed))), f"grid{seed}.srg")
+        try:
+            seen.update(e for e in check_tie_breaks(spec) if "lowers" in e)
+        except AssertionError as error:
+            raise AssertionError(f"seed {seed}:\n{to_srg(spec.world)}") from error
+    assert seen["worst-case: best-case tie-break lowers the best case"] >= 3, seen
+    assert seen["exact: worst-case tie-break lowers the worst case"] >= 1, seen
+
+
+def test_warehouse_by_hand():
+    """The warehouse (tests/worlds.py). With the item picked (rack_a through the gate, seen at
+    a1, or rack_b in aisle B) the robot is at j2 and goes to the sorter, which shows its
+    pattern: pack 2 more ({pack, j2}), 6 ({returns, j2}), 9 ({j2}: back to j2, returns, pack);
+    going straight from j2 to returns and pack (7) never beats the sorter's regret.
+
+    - Aisle A first (j1 a1): open, rack_a and j2 at 7, then 9 / 13 / 16 against B = 9 / 13 / 14
+      (regret 2); closed, aisle A is one-way, so a2 a3 j2 b2 rack_b b2 j2 at 11, then
+      13 / 17 / 20 against B = 11 / 15 / 16 (aisle B): regret 4, worst case 20.
+    - Aisle B first (j1 b1 b2 rack_b b2 j2 at 9, the gate never seen): 11 / 15 / 18 against
+      B = 9 / 13 / 14 (the gate taken at its best, open): regret 4, worst case 18.
+
+    Both attain the regret 4 at j1; the canonical rule (none) takes the first region declared,
+    a1 (worst case 20, best case 9: gate open and {pack, j2}); the worst-case tie-break takes
+    b1 (18, best case 11), the best-case one keeps a1."""
+    spec = parse(WAREHOUSE, "warehouse.srg")
+    expected = {"none": (4, 20, 9, "a1"), "worst-case": (4, 18, 11, "b1"),
+                "best-case": (4, 20, 9, "a1")}
+    for engine in (ExplicitEngine(spec), SymbolicEngine(spec), SymbolicEngine(spec, "autoref")):
+        for tie_break, (regret, worst, best, first) in expected.items():
+            s = engine.solve("exact", tie_break)
+            ev = s.evaluation
+            assert (ev.regret, ev.worst_case_cost, ev.best_case_cost) == (regret, worst, best)
+            jammed = spec.world.environment("jammed").values
+            assert engine.run(s.strategy, jammed).path[:3] == ("dock", "j1", first)
+    default = solve(spec)   # auto: the search engine hands the tie-break to the layers
+    assert default.tie_break == "worst-case"
+    assert default.evaluation.worst_case_cost == 18
+    assert default.evaluation.witness.path == (
+        "dock", "j1", "b1", "b2", "rack_b", "b2", "j2", "sorter", "j2", "returns", "pack")
+
+
+def test_search_engine_falls_back_for_a_tie_break():
+    doors_only = "\n".join(line for line in WAREHOUSE.splitlines()
+                            if not line.startswith(("successors", "environment")))
+    spec = parse(doors_only, "doors.srg")
+    engine = SearchEngine(spec)
+    tied = engine.solve("exact")
+    assert tied.tie_break == "worst-case" and "tie-break" in tied.stats["fallback"]
+    plain = engine.solve("exact", "none")
+    assert plain.engine == "search" and "fallback" not in plain.stats
+    assert plain.evaluation.regret == tied.evaluation.regret
+    assert tied.evaluation.worst_case_cost <= plain.evaluation.worst_case_cost
+
+
+def test_methods_without_a_value_function():
+    """paper and optimistic: no tie-break (null); one given explicitly is an error, the
+    default and "none" are not."""
+    spec = parse(WAREHOUSE, "warehouse.srg")
+    engine = ExplicitEngine(spec)
+    for method in ("paper", "optimistic"):
+        assert engine.solve(method).tie_break is None
+        assert engine.solve(method, "none").tie_break is None
+        with pytest.raises(SymregError, match="tie-break"):
+            engine.solve(method, "best-case")
+    with pytest.raises(SymregError, match="unknown tie-break"):
+        solve(spec, tie_break="cheapest")
+    rows = compare(spec, engine=engine, tie_break="best-case")
+    assert [r.to_json()["tie_break"] for r in rows] == ["best-case", None, "best-case", None]
+
+
+def test_command_line(tmp_path, capsys):
+    path = tmp_path / "warehouse.srg"
+    path.write_text(WAREHOUSE)
+    assert main(["solve", str(path), "--json", "--quiet"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert (out["tie_break"], out["regret"], out["worst_case_cost"]) == ("worst-case", 4, 18)
+    assert main(["solve", str(path), "--method", "paper", "--tie-break", "worst-case",
+                 "--quiet"]) == 2
+    assert "eq. (14)" in capsys.readouterr().err
+    assert main(["solve", str(path), "--method", "paper", "--quiet"]) == 0
+    # strategy files record the tie-break; without one (none) they are as before
+    files = {}
+    for tie_break in TIE_BREAKS:
+        files[tie_break] = tmp_path / f"{tie_break}.json"
+        assert main(["solve", str(path), "--tie-break", tie_break, "-o",
+                     str(files[tie_break]), "--quiet"]) == 0
+    capsys.readouterr()
+    assert read(files["worst-case"]).doc["tie_break"] == "worst-case"
+    assert "tie_break" not in read(files["none"]).doc and read(files["none"]).tie_break == "none"
+    assert main(["export", str(files["best-case"])]) == 0
+    assert "exact strategy (tie-break best-case), regret 4" in capsys.readouterr().out
+    assert main(["simulate", str(path), "--env", "witness", "--tie-break", "best-case",
+                 "--json", "--quiet"]) == 0
+    assert json.loads(capsys.readouterr().out)["cost"] == 20
+
+
+def test_edited_tie_break_is_refused(tmp_path):
+    from symreg.strategy import content_digest
+    path = tmp_path / "warehouse.srg"
+    path.write_text(WAREHOUSE)
+    out = tmp_path / "s.json"
+    assert main(["solve", str(path), "-o", str(out), "--quiet"]) == 0
+    doc = json.loads(out.read_text())
+    doc["tie_break"] = "cheapest"
+    doc["digest"] = content_digest(doc)   # a consistent digest: the content check must see it
+    out.write_text(json.dumps(doc))
+    with pytest.raises(SymregError, match="tie-break 'cheapest'"):
+        read(out)
