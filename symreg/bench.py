@@ -35,6 +35,7 @@ from typing import Callable, Iterable, Optional
 from .errors import SymregError
 from .files import atomic_output, write_atomic
 from .generate import FAMILIES, capacity
+from .words import plural
 
 COLUMNS = ("family", "size", "doors", "scale", "seed", "engine", "backend", "method", "status",
            "time_limit", "seconds", "wall_seconds", "peak_rss_mb", "bdd_nodes", "layers",
@@ -508,7 +509,7 @@ def plot(rows: list[dict], path: str | Path, title: Optional[str] = None) -> Non
 
 def _size_name(family: str, size) -> str:
     return (f"{size}x{size}" if family == "city" else str(size) if family == "movingai"
-            else f"{size} rooms")
+            else plural(size, "room"))
 
 
 if __name__ == "__main__":

@@ -36,6 +36,7 @@ from .errors import SymregError
 from .model import CLOSED, OPEN, Door, Edge, Environment, Pattern, Region, World
 from .parser import Spec, parse
 from .printer import to_srg
+from .words import plural
 
 FIREFIGHTING_TASK = "(!fire U extinguisher) & F fire"
 FAMILIES = ("city", "rooms", "patterns", "building", "movingai")
@@ -68,8 +69,8 @@ def city(size: int, doors: int, seed: int = 0) -> World:
         raise SymregError(f"a city needs size >= 2 (got {size})")
     capacity = city_capacity(size)
     if not 0 <= doors <= capacity:
-        raise SymregError(f"a {size}x{size} city has {capacity} streets outside a spanning tree, "
-                          f"so it can have 0 to {capacity} doors (got {doors})")
+        raise SymregError(f"a {size}x{size} city has {plural(capacity, 'street')} outside a "
+                          f"spanning tree, so it can have 0 to {capacity} doors (got {doors})")
     rng = random.Random(seed)
     cells = [(c, r) for r in range(size) for c in range(size)]
     start = (0, 0)
@@ -168,8 +169,8 @@ def rooms(rooms: int, doors: int, seed: int = 0) -> World:
         raise SymregError(f"the rooms family needs at least 1 room (got {n})")
     capacity = rooms_capacity(n)
     if not 0 <= doors <= capacity:
-        raise SymregError(f"{n} rooms have {capacity} passages that can be doors, so 0 to "
-                          f"{capacity} doors (got {doors})")
+        raise SymregError(f"{plural(n, 'room')} {'has' if n == 1 else 'have'} "
+                          f"{_door_places(capacity)}, so 0 to {capacity} doors (got {doors})")
     rng = random.Random(seed)
     hall = [f"h{i}" for i in range(n + 1)]
     room = [f"r{i}" for i in range(n)]
@@ -234,8 +235,9 @@ def patterns(size: int, k: int, seed: int = 0) -> World:
                 options.add(frozenset(tree[x]) | extra)
             chosen.append(Pattern(x, tuple(sorted(options, key=sorted))))
     if len(chosen) < k:
-        raise SymregError(f"a {size}x{size} grid (seed {seed}) has {len(chosen)} cells that can "
-                          f"have three successor patterns, fewer than {k}")
+        raise SymregError(f"a {size}x{size} grid (seed {seed}) has "
+                          f"{plural(len(chosen), 'cell')} that can have three successor "
+                          f"patterns, fewer than {k}")
     chosen.sort(key=lambda p: base.region_index[p.region])
     values = tuple(rng.randrange(3) for _ in chosen)
     return World(f"patterns{size}_p{k}_s{seed}", base.regions, base.start, base.edges, (),
@@ -330,8 +332,8 @@ def building(rooms: int, doors: int, seed: int = 0) -> World:
                           f"(got {n})")
     capacity = building_capacity(n)
     if not 0 <= doors <= capacity:
-        raise SymregError(f"a building with {n} rooms has {capacity} passages that can be "
-                          f"doors, so 0 to {capacity} doors (got {doors})")
+        raise SymregError(f"a building with {n} rooms has {_door_places(capacity)}, so 0 to "
+                          f"{capacity} doors (got {doors})")
     rng = random.Random(seed)
     corridors, columns, slots = _building_plan(n)
     widths = [3.0] + [float(rng.randint(3, 6)) for _ in range(columns)]
@@ -390,6 +392,10 @@ def _world(name, regions, start, edges, doors, task, rng: random.Random) -> Worl
                     Environment("all_closed", (CLOSED,) * k),
                     Environment("random", tuple(rng.choice((CLOSED, OPEN)) for _ in range(k))))
     return World(name, tuple(regions), start, tuple(edges), tuple(doors), (), task, environments)
+
+
+def _door_places(capacity: int) -> str:
+    return f"{plural(capacity, 'passage')} that can be {'a door' if capacity == 1 else 'doors'}"
 
 
 def _check_int(what: str, value) -> None:

@@ -48,6 +48,7 @@ from pathlib import Path
 from .errors import SpecError, SymregError
 from .model import CLOSED, OPEN, Door, Edge, Environment, Region, World
 from .printer import to_srg
+from .words import plural
 
 PASSABLE, BLOCKED = ".GS", "@OTW"
 NARROW = 4
@@ -396,14 +397,17 @@ class Imported:
 
     def summary(self) -> str:
         kinds = [a.kind for a in self.decomposition.areas]
-        counts = ", ".join(f"{kinds.count(k)} {k}s" for k in ("room", "corridor", "doorway")
+        counts = ", ".join(plural(kinds.count(k), k) for k in ("room", "corridor", "doorway")
                            if k in kinds)
-        text = (f"{self.world.name}: {len(kinds)} regions ({counts}), "
-                f"{self.decomposition.doorways} doorways, {self.doors} of them unknown doors")
+        unknown = "an unknown door" if self.doors == 1 else "unknown doors"
+        text = (f"{self.world.name}: {plural(len(kinds), 'region')} ({counts}), "
+                f"{plural(self.decomposition.doorways, 'doorway')}, {self.doors} of them "
+                f"{unknown}")
         if not self.labels_reachable:
             text += (f"; with every door closed a labelled region cannot be reached, so no "
-                     f"strategy can guarantee the task (at most {self.spare} doors keep a "
-                     f"known way to every labelled region)")
+                     f"strategy can guarantee the task (at most {plural(self.spare, 'door')} "
+                     f"{'keeps' if self.spare == 1 else 'keep'} a known way to every labelled "
+                     "region)")
         return text
 
 

@@ -20,6 +20,7 @@ from .errors import SymregError
 from .files import atomic_output
 from .model import World
 from .result import Run
+from .words import plural
 
 RUN_SIZE = (9.0, 9.0)         # inches; at DPI this is the PNG's size in pixels
 COMPARISON_SIZE = (9.0, 5.0)
@@ -332,7 +333,7 @@ def _titles(fig, scene: _Scene, method: Optional[str], subtitle: Optional[str]) 
         if len(shown) > 12:
             shown = shown[:5] + [f"... ({len(shown) - 10} more) ..."] + shown[-5:]
         subtitle = (f"{method} strategy, " if method else "") + \
-            f"{steps} steps: {' → '.join(shown)}"
+            f"{plural(steps, 'step')}: {' → '.join(shown)}"
     fig.text(0.5, 0.905, "\n".join(textwrap.wrap(subtitle, 130)[:3]), fontsize=9,
              ha="center", va="center")
 
@@ -448,7 +449,7 @@ def _actual_values(world: World, run: Run, actual) -> tuple[int, ...]:
         values = tuple(actual)
         if len(values) != len(world.facts):
             raise SymregError(f"the environment has {len(values)} fact values, the world "
-                              f"{len(world.facts)} facts")
+                              f"{plural(len(world.facts), 'fact')}")
         return values
     if not world.facts:
         return ()
@@ -527,7 +528,7 @@ def plot_comparison(rows, path: str | os.PathLike, *, title: Optional[str] = Non
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=len(METRICS),
               frameon=False, fontsize=9)
     n = next((d.get("environments") for d in data if d.get("environments")), None)
-    over = f" (costs over {n} environments)" if n else ""
+    over = f" (costs over {plural(n, 'environment')})" if n else ""
     title = title or f"{world or 'the world'}: methods compared{over}"
     fig.suptitle("\n".join(textwrap.wrap(title, 90)), fontsize=12, fontweight="bold", y=0.96)
     return save_atomic(fig, path)

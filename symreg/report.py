@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from .result import Run, Solution, describe_claim
+from .words import plural
 
 
 def format_solution(s: Solution) -> str:
@@ -32,7 +33,9 @@ def _where(w) -> str:
     unseen = [plural(n, other + noun) for n, noun in counts if n]
     if not unseen:
         return f"where {seen}" if seen else "in the only world"
-    others = f"{' and '.join(unseen)} the play does not see, taken at their best"
+    one = w.unseen_doors + w.unseen_patterns == 1
+    others = (f"{' and '.join(unseen)} the play does not see, taken at "
+              f"{'its' if one else 'their'} best")
     return f"where {seen} ({others})" if seen else f"with {others}"
 
 
@@ -66,11 +69,6 @@ def format_comparison(rows: list[dict], unfinished=()) -> str:
         lines.append(f"stopped by the time limit: {unfinished[0]} did not finish"
                      + (f"; {', '.join(unfinished[1:])} did not start" if unfinished[1:] else ""))
     return "\n".join(lines)
-
-
-def plural(n: int, noun: str) -> str:
-    """"1 door", "2 doors"."""
-    return f"{n} {noun if n == 1 else noun + 's'}"
 
 
 def format_summary(s: dict) -> str:

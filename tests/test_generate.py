@@ -220,3 +220,11 @@ def test_write_atomic_replaces(tmp_path):
     assert os.listdir(tmp_path) == ["a.srg"]
     with pytest.raises(SymregError, match="cannot write"):
         write_atomic(tmp_path / "missing" / "b.srg", "x")
+
+
+def test_counted_nouns_agree_with_their_number():
+    """"1 room has", "1 street" (issue 13: "1 doors", "1 steps")."""
+    with pytest.raises(SymregError, match=r"^1 room has 3 passages that can be doors, so 0 "):
+        rooms(1, 9, 0)
+    with pytest.raises(SymregError, match=r"^a 2x2 city has 1 street outside a spanning tree"):
+        city(2, 5, 0)

@@ -1,15 +1,19 @@
 """What the commands say when there is no strategy, when a strategy gets stuck, when costs
-are sampled and when the time limit stops ``compare`` (issue 13, items 7, 8, 9, 13)."""
+are sampled and when the time limit stops ``compare`` (issue 13, items 7, 8, 9, 13), and what
+its seconds count."""
 
 from __future__ import annotations
 
 import json
+import time
 
 import symreg.solve
+from symreg.explicit import ExplicitEngine
+from symreg.parser import parse
 from symreg.errors import ResourceLimit
 from symreg.generate import city
 from symreg.printer import to_srg
-from worlds import BINDING
+from worlds import BINDING, WAREHOUSE
 
 TRAP = BINDING["trap"] + "environment shut { d closed }\n"
 
@@ -70,10 +74,10 @@ def test_compare_says_when_costs_are_a_sample(cli, srg_file):
 def test_compare_keeps_the_rows_that_finished(cli, srg_file, monkeypatch):
     solve = symreg.solve.solve
 
-    def paper_runs_out_of_time(spec, method, engine):
+    def paper_runs_out_of_time(spec, method, engine, **options):
         if method == "paper":
             raise ResourceLimit("the time limit of 9 s was reached")
-        return solve(spec, method, engine)
+        return solve(spec, method, engine, **options)
 
     monkeypatch.setattr(symreg.solve, "solve", paper_runs_out_of_time)
     out = cli("compare", srg_file(TRAP), "--methods", "exact,paper,worst-case")
@@ -85,3 +89,38 @@ def test_compare_keeps_the_rows_that_finished(cli, srg_file, monkeypatch):
     assert lines[5] == "stopped by the time limit: paper did not finish; worst-case did not start"
     as_json = json.loads(cli("compare", srg_file(TRAP), "--methods", "exact,paper", "--json").out)
     assert as_json[1] == {"method": "paper", "finished": False}
+
+
+def slow_runs(monkeypatch, seconds: float) -> list:
+    """Every run of the explicit engine takes ``seconds`` longer; the list records them."""
+    runs, run = [], ExplicitEngine.run
+
+    def slow(self, *args, **kwargs):
+        time.sleep(seconds)
+        runs.append(args)
+        return run(self, *args, **kwargs)
+
+    monkeypatch.setattr(ExplicitEngine, "run", slow)
+    return runs
+
+
+def test_compare_seconds_count_the_runs(monkeypatch):
+    spec = parse(TRAP, "trap.srg")
+    runs = slow_runs(monkeypatch, 0.05)
+    row, = symreg.solve.compare(spec, ["exact"], engine="explicit")
+    assert len(runs) == 3   # two worlds and the named environment
+    assert row.seconds >= row.solution.seconds + 3 * 0.05
+    assert row.to_json()["seconds"] == round(row.seconds, 4)
+
+
+def test_compare_time_limit_covers_the_runs(cli, srg_file, monkeypatch):
+    slow_runs(monkeypatch, 2.0)
+    out = cli("compare", srg_file(TRAP), "--engine", "explicit", "--methods", "exact,paper",
+              "--timeout", "1")
+    assert out.code == 2 and out.err == "the time limit of 1 s was reached\n"
+    assert out.out.splitlines()[2].split("|")[1:3] == [" exact  ", " time limit "]
+
+
+def test_one_unseen_door_is_taken_at_its_best(cli, srg_file):
+    out = cli("solve", srg_file(WAREHOUSE), "--engine", "explicit")
+    assert "(1 other door the play does not see, taken at its best)" in out.out

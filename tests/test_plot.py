@@ -12,7 +12,7 @@ from symreg import plot
 from symreg.errors import SymregError
 from symreg.parser import load, parse
 from symreg.result import Run
-from symreg.solve import compare, simulate
+from symreg.solve import assigned_environment, compare, simulate
 
 FIREFIGHTING = Path(__file__).resolve().parent.parent / "specs" / "firefighting.srg"
 
@@ -254,3 +254,12 @@ def test_cli_plots_an_imported_map(cli, tmp_path):
     r = cli("simulate", world, "--env", "random", "--plot", out, "--quiet")
     assert r.code == 0, r.err
     assert png_size(out) == expected(plot.RUN_SIZE)
+
+
+def test_one_step_is_one_step(drawn):
+    """Counted nouns agree with their number (issue 13: "1 steps")."""
+    spec = parse("region s\nregion t : a\nstart s\nedge s -> t cost 1\ntask \"F a\"\n")
+    _, run = simulate(spec, assigned_environment(spec, {}), engine="explicit")
+    plot.plot_run(spec.world, run, "x.png")
+    subtitle = next(t.get_text() for t in drawn[0].texts if "step" in t.get_text())
+    assert "1 step: s → t" in subtitle and "steps" not in subtitle
