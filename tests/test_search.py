@@ -2,9 +2,10 @@
 force of eq. (6)) and the symbolic engine, on random door worlds: dense doors, metric costs,
 zero-cost edges (cycles), binding winning-move restrictions, unwinnable worlds.
 
-Strategies of the same value may differ between engines (ties), so the search strategy is
-evaluated again by the explicit engine: its regret must be the optimum and its reported worst
-and best case must be its own.
+The search does not break ties yet (a tie-break other than none goes to the symbolic engine),
+so it is tested with "none". Strategies of the same value may differ between engines (ties),
+so the search strategy is evaluated again by the explicit engine: its regret must be the
+optimum and its reported worst and best case must be its own.
 """
 
 from __future__ import annotations
@@ -35,7 +36,7 @@ def check_against_explicit(world) -> None:
     explicit, search = ExplicitEngine(spec), SearchEngine(spec)
     assert search.winnable == explicit.winnable, to_srg(world)
     for method in ("exact", "worst-case", "optimistic"):
-        ref, got = explicit.solve(method), search.solve(method)
+        ref, got = explicit.solve(method), search.solve(method, "none")
         if ref.evaluation is None:
             assert got.evaluation is None and got.reason == ref.reason
             continue
@@ -84,7 +85,7 @@ def test_shortcut_worlds(seed):
 def test_binding_worlds(name):
     """One-way doors into rooms that may trap the robot: B needs the winning-move restriction."""
     spec = parse(BINDING[name], name)
-    got = SearchEngine(spec).solve("exact")
+    got = SearchEngine(spec).solve("exact", "none")
     assert got.stats["b_method"] == "winning-paths"
     assert got.evaluation.regret == ExplicitEngine(spec).solve("exact").evaluation.regret
 
@@ -142,7 +143,7 @@ def test_evaluation_of_large_search_strategies(seed, way, monkeypatch):
     if not explicit.winnable or search.dist is None:
         return
     for method in ("exact", "worst-case"):
-        got, ref = search.solve(method), explicit.solve(method)
+        got, ref = search.solve(method, "none"), explicit.solve(method)
         assert got.stats["evaluation"] == (way if method == "exact" else "symbolic")
         again = evaluate(explicit.arena, explicit.best, got.strategy.choose)
         assert values(again) == values(got.evaluation), (method, to_srg(world))
@@ -155,6 +156,6 @@ def test_first_try_past_its_budget_hands_the_world_to_the_symbolic_engine():
     """auto on few doors in a large map: a budgeted first try, then the symbolic layers, with
     the same exact regret and a solution that says what happened."""
     spec = parse(BINDING["two_rooms"], "two_rooms")
-    tried = SearchEngine(spec, budget=0).solve("exact")
+    tried = SearchEngine(spec, budget=0).solve("exact", "none")
     assert tried.engine == "symbolic" and "first try" in tried.stats["fallback"]
     assert tried.evaluation.regret == ExplicitEngine(spec).solve("exact").evaluation.regret
