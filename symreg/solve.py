@@ -163,7 +163,6 @@ class Comparison:
     sample_seed: Optional[int] = None
     seconds: float = 0.0   # the solution's, and the runs in the environments
 
-
     def to_json(self) -> dict:
         s = self.solution.to_json()
         return {"method": self.method, "tie_break": s["tie_break"],
@@ -189,9 +188,9 @@ def compare_rows(spec: Spec, methods: Iterable[str] = METHODS, engine="auto",
                  tie_break: Optional[str] = None) -> Iterator[Comparison]:
     """``compare`` one row at a time, so that a caller stopped by a time limit keeps the
     rows that finished. A row's seconds count its runs in the environments too."""
+    check_tie_break("exact", tie_break)   # a bad value is an error before any work
     eng = _engine(spec, engine, backend)
     worlds, sample_seed = sample_environments(spec, limit, seed)
-    check_tie_break("exact", tie_break)   # a bad value is an error before any work
     for method in methods:
         solution = solve(spec, method, eng,
                          tie_break=tie_break if method in TIED_METHODS else None)

@@ -74,8 +74,7 @@ class ExplicitEngine:
                            "solve": round(seconds - self.build_seconds, 4)}
         return Solution(world=self.world.name, method=method, engine=self.name, winnable=True,
                         tie_break=tie_break, evaluation=evaluation, strategy=strategy,
-                        claimed_regret=claimed,
-                        seconds=seconds, stats=stats)
+                        claimed_regret=claimed, seconds=seconds, stats=stats)
 
     def run(self, strategy, actual: tuple[int, ...], name: str = "") -> Run:
         return simulate(self.arena, strategy.choose, actual, name)

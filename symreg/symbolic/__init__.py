@@ -117,7 +117,11 @@ class SymbolicEngine:
             with phase:
                 layers = value_layers(self.arena, terminal, values, stop=self.initial,
                                       progress=layer)
-            relation = (extract(self.arena, layers) if tie_break == "none"
+            # the worst-case method's value is the worst case: its least worst-case attaining
+            # strategy has the same layers and ranks, so it is the canonical one (the explicit
+            # engine computes it in full, and the tests compare)
+            canonical = tie_break == "none" or tie_break == method == "worst-case"
+            relation = (extract(self.arena, layers) if canonical
                         else self._tie_broken(layers, tie_break))
             return relation, None, {"layers": len(layers.values)}
         if method == "optimistic":
