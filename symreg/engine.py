@@ -22,7 +22,7 @@ TieBreak = Literal["worst-case", "best-case", "none"]
 TIE_BREAKS: tuple[TieBreak, ...] = ("worst-case", "best-case", "none")
 TIED_METHODS: tuple[Method, ...] = ("exact", "worst-case")
 """The methods with a value function V whose attaining moves the tie-break ranges over
-(docs/design.md, "Tie-breaking"); ``paper`` breaks ties by its own eq. (14) rule and
+(docs/design.md, "Tie-break"); ``paper`` breaks ties by its own eq. (14) rule and
 ``optimistic`` replans a fixed-world shortest path at every knowledge, not a game value."""
 Vertex = tuple  # (region name, task stage, Knowledge)
 

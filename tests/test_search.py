@@ -2,10 +2,10 @@
 force of eq. (6)) and the symbolic engine, on random door worlds: dense doors, metric costs,
 zero-cost edges (cycles), binding winning-move restrictions, unwinnable worlds.
 
-The search does not break ties yet (a tie-break other than none goes to the symbolic engine),
-so it is tested with "none". Strategies of the same value may differ between engines (ties),
-so the search strategy is evaluated again by the explicit engine: its regret must be the
-optimum and its reported worst and best case must be its own.
+The search is tested here with the tie-break "none" (tie-breaks: test_tie_break.py).
+Strategies of the same value may differ between engines (ties), so the search strategy is
+evaluated again by the explicit engine: its regret must be the optimum and its reported worst
+and best case must be its own.
 """
 
 from __future__ import annotations

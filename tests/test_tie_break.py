@@ -1,9 +1,9 @@
 """Tie-breaking among the strategies that attain the method's value (issue 13, item 16).
 
-S* is the set the tie-break ranges over (docs/design.md, "Tie-breaking"): the positional
+S* is the set the tie-break ranges over (docs/design.md, "Tie-break"): the positional
 strategies that take a move attaining V at every vertex of finite value and win. On random
-worlds with zero-cost edges and successor patterns: both engines give the same strategy for
-every tie-break; the method's own value (regret for exact, worst case for worst-case) does not
+worlds with zero-cost edges and successor patterns: the explicit and symbolic engines give the
+same strategy for every tie-break, the search engine the same values; the method's own value (regret for exact, worst case for worst-case) does not
 depend on it; and a brute force over S* (every attaining strategy, judged by simulation in
 every world) finds the engine's worst case (best case) as the least over its winning members.
 """
@@ -79,8 +79,7 @@ def attaining_strategies(arena, value, cap: int = 3000):
 
 
 def check_tie_breaks(spec) -> list[str]:
-    explicit = ExplicitEngine(spec)
-    symbolic = SymbolicEngine(spec)
+    explicit, symbolic, search = ExplicitEngine(spec), SymbolicEngine(spec), SearchEngine(spec)
     events = []
     for method in TIED:
         solutions = {}
@@ -89,6 +88,9 @@ def check_tie_breaks(spec) -> list[str]:
             got = symbolic.solve(method, tie_break)
             assert ref.tie_break == got.tie_break == tie_break
             assert outcome(got) == outcome(ref), (method, tie_break, to_srg(spec.world))
+            searched = search.solve(method, tie_break)   # "none": its own strategy
+            if searched.tie_break == tie_break != "none":  # else it says why it left the ties
+                assert outcome(searched) == outcome(ref), (method, tie_break, "search")
             solutions[tie_break] = ref
             if ref.strategy is None:
                 continue
@@ -189,17 +191,30 @@ def test_warehouse_by_hand():
         "dock", "j1", "b1", "b2", "rack_b", "b2", "j2", "sorter", "j2", "returns", "pack")
 
 
-def test_search_engine_falls_back_for_a_tie_break():
+def test_search_engine_breaks_ties_or_says_why_not(monkeypatch):
+    """On door worlds the search breaks ties itself (positive costs), or hands zero-cost
+    worlds to the symbolic engine; its values are the explicit engine's. Past its budget it
+    leaves them: the solution says "none" and why."""
     doors_only = "\n".join(line for line in WAREHOUSE.splitlines()
                             if not line.startswith(("successors", "environment")))
-    spec = parse(doors_only, "doors.srg")
-    engine = SearchEngine(spec)
-    tied = engine.solve("exact")
-    assert tied.tie_break == "worst-case" and "tie-break" in tied.stats["fallback"]
-    plain = engine.solve("exact", "none")
-    assert plain.engine == "search" and "fallback" not in plain.stats
-    assert plain.evaluation.regret == tied.evaluation.regret
-    assert tied.evaluation.worst_case_cost <= plain.evaluation.worst_case_cost
+    for text, engine in ((doors_only, "search"),
+                         (doors_only.replace("a1 -> a2 cost 1", "a1 -> a2 cost 0"), "symbolic")):
+        spec = parse(text, "doors.srg")
+        search, explicit = SearchEngine(spec), ExplicitEngine(spec)
+        for tie_break in TIE_BREAKS:
+            got, ref = search.solve("exact", tie_break), explicit.solve("exact", tie_break)
+            assert got.tie_break == tie_break
+            if tie_break != "none":   # with none the search keeps a strategy of its own
+                assert outcome(got) == outcome(ref)
+                assert got.engine == engine
+                assert engine == "search" or "zero-cost" in got.stats["fallback"]
+    import symreg.search.tiebreak as tiebreak
+
+    def over_budget(self, roots):
+        raise tiebreak.OverBudget
+    monkeypatch.setattr(tiebreak.TieBreak, "solve", over_budget)
+    unbroken = SearchEngine(parse(doors_only, "doors.srg")).solve("exact").to_json()
+    assert unbroken["tie_break"] == "none" and "tests" in unbroken["ties_unbroken"]
 
 
 def test_methods_without_a_value_function():

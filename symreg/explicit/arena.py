@@ -112,7 +112,7 @@ class Arena:
         strategies taking a move that attains V at every vertex and winning, the one whose
         worst-case ("worst-case") or best-case ("best-case") cost to go is least at every
         vertex: the min-max (min-min) game over the attaining moves, extracted by the same
-        canonical rule (docs/design.md, "Tie-breaking").
+        canonical rule (docs/design.md, "Tie-break").
 
         The best-case strategy wins although it ignores its worse answers: a move either
         reveals a fact, so that every answer knows strictly more, or has a single answer, the

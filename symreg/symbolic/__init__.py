@@ -146,7 +146,7 @@ class SymbolicEngine:
         and win, the one least in worst-case ("worst-case": the min-max cost layers over the
         attaining moves) or best-case cost ("best-case": the cooperative cost layers, every
         one of them: a play may leave the best outcome's value for a larger one), extracted
-        like any layers (docs/design.md, "Tie-breaking"; ``explicit.Arena.strategy``)."""
+        like any layers (docs/design.md, "Tie-break"; ``explicit.Arena.strategy``)."""
         reveal = "all" if tie_break == "worst-case" else "some"
         moves = attaining(self.arena, layers)
         acc = self.enc.accepting
