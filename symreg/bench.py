@@ -37,9 +37,9 @@ from .files import atomic_output, write_atomic
 from .generate import FAMILIES, capacity
 from .words import plural
 
-COLUMNS = ("family", "size", "doors", "scale", "seed", "engine", "backend", "method", "status",
-           "time_limit", "seconds", "wall_seconds", "peak_rss_mb", "bdd_nodes", "layers",
-           "b_method", "regret", "winnable", "arena_vertices", "load_avg", "error")
+COLUMNS = ("family", "size", "doors", "scale", "seed", "engine", "backend", "method", "tie_break",
+           "status", "time_limit", "seconds", "wall_seconds", "peak_rss_mb", "bdd_nodes",
+           "layers", "b_method", "ties", "regret", "winnable", "arena_vertices", "load_avg", "error")
 STATUSES = ("ok", "timeout", "memory", "error")
 RESULT_MARK = "SYMREG-BENCH-RESULT "
 POLL_SECONDS = 0.05
@@ -58,6 +58,7 @@ class BenchConfig:
     memory_limit_mb: Optional[float] = None   # kill a run whose RSS exceeds this
     paired: bool = False   # pair sizes[i] with doors[i] instead of every size with every count
     scales: list[int] = field(default_factory=lambda: [1])   # every cost multiplied by each
+    tie_break: Optional[str] = None   # as asked (None: the default); a row's "ties" as applied
 
     def runs(self) -> list[dict]:
         """The configurations, in run order (seeds innermost)."""
@@ -87,7 +88,8 @@ class BenchConfig:
                         for seed in self.seeds:
                             runs.append({"family": self.family, "size": size, "doors": doors,
                                          "scale": scale, "seed": seed, "engine": engine,
-                                         "backend": backend, "method": method})
+                                         "backend": backend, "method": method,
+                                         "tie_break": self.tie_break})
         return runs
 
 
@@ -106,13 +108,14 @@ def child_run(params: dict) -> dict:
         t1 = time.perf_counter()
         engine = make_engine(spec, params["engine"],
                              params["backend"] if params["backend"] != "-" else "cudd")
-        solution = engine.solve(params["method"])
+        solution = engine.solve(params["method"], params.get("tie_break"))
         stats = solution.stats
         phases = stats.get("phases", {})
         ev = solution.evaluation
         row.update(status="ok", seconds=solution.seconds, phases=phases,
                    bdd_nodes=stats.get("bdd_nodes"), layers=stats.get("layers"),
-                   b_method=stats.get("b_method"), arena_vertices=stats.get("arena_vertices"),
+                   b_method=stats.get("b_method"), ties=solution.tie_break,
+                   arena_vertices=stats.get("arena_vertices"),
                    winnable=solution.winnable, regret=ev.regret if ev else None,
                    generate_seconds=t1 - t0)
     except MemoryError:
@@ -160,8 +163,7 @@ def _peak_rss_mb(pid: int) -> Optional[float]:
 
 def run_one(params: dict, timeout: float, memory_limit_mb: Optional[float] = None) -> dict:
     """One configuration in a child process: the child's row, or a timeout/memory/error row."""
-    row = {k: params[k] for k in ("family", "size", "doors", "scale", "seed", "engine", "backend",
-                                  "method")}
+    row = {k: params.get(k) for k in RUN_KEY}
     row["load_avg"] = round(os.getloadavg()[0], 2)  # other work on the machine skews times
     command = [sys.executable, "-m", "symreg.bench", "--child", json.dumps(params)]
     with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err:
@@ -295,7 +297,8 @@ INTS = ("size", "doors", "scale", "seed", "bdd_nodes", "layers", "regret", "aren
 FLOATS = ("seconds", "wall_seconds", "peak_rss_mb", "time_limit", "load_avg")
 
 
-RUN_KEY = ("family", "size", "doors", "scale", "seed", "engine", "backend", "method")
+RUN_KEY = ("family", "size", "doors", "scale", "seed", "engine", "backend", "method",
+           "tie_break")
 
 
 def read_csv(paths: Iterable[str | Path]) -> list[dict]:
@@ -321,6 +324,7 @@ def read_csv(paths: Iterable[str | Path]) -> list[dict]:
                 else:
                     row[k] = v
             row.setdefault("scale", 1)  # CSVs from before cost scales
+            row.setdefault("tie_break", None)  # and before the tie-break
             if not set(RUN_KEY) | {"status"} <= row.keys():
                 raise SymregError(f"{path} is not a CSV written by symreg bench")
             key = tuple(row[k] for k in RUN_KEY)
@@ -330,7 +334,7 @@ def read_csv(paths: Iterable[str | Path]) -> list[dict]:
 
 
 # ----- summaries ---------------------------------------------------------------------------------
-GROUP = ("family", "size", "doors", "scale", "engine", "backend", "method")
+GROUP = ("family", "size", "doors", "scale", "engine", "backend", "method", "tie_break")
 
 
 def summarize(rows: list[dict]) -> list[dict]:
@@ -338,7 +342,7 @@ def summarize(rows: list[dict]) -> list[dict]:
     counts as infinitely slow), the largest memory, the phase with the largest median."""
     groups: dict[tuple, list[dict]] = {}
     for row in rows:
-        groups.setdefault(tuple(row[k] for k in GROUP), []).append(row)
+        groups.setdefault(tuple(row.get(k) for k in GROUP), []).append(row)
     out = []
     for key, runs in groups.items():
         ok = [r for r in runs if r["status"] == "ok"]
@@ -366,6 +370,7 @@ def summarize(rows: list[dict]) -> list[dict]:
         layers = [r["layers"] for r in ok if r.get("layers") is not None]
         s["median_layers"] = median(layers) if layers else None
         s["b_method"] = ",".join(sorted({r["b_method"] for r in ok if r.get("b_method")})) or None
+        s["ties"] = ",".join(sorted({r["ties"] for r in ok if r.get("ties")})) or None
         loads = [r["load_avg"] for r in runs if r.get("load_avg") is not None]
         s["max_load"] = max(loads) if loads else None
         s["regrets"] = [r.get("regret") if r["status"] == "ok" else None
@@ -394,7 +399,7 @@ def markdown(rows: list[dict]) -> str:
         regrets = " ".join("-" if r is None else str(r) for r in s["regrets"])
         lines.append(
             f"| {s['family']} | {s['size']} | {s['doors']} | x{s['scale']} | {engine} | "
-            f"{s['method']} | {runs} | "
+            f"{_method(s)} | {runs} | "
             f"{_seconds(s['median_seconds'], s['timeout'])} | {phases} | "
             f"{_fmt(s['max_rss_mb'], '.0f')} | {_fmt(s['max_bdd_nodes'], 'd')} | "
             f"{_fmt(s['median_layers'], 'g')} | {s['b_method'] or '-'} | {regrets} | "
@@ -414,7 +419,7 @@ def _versus(summary: list[dict]) -> str:
         return ""
     by: dict[tuple, dict] = {}
     for s in summary:
-        key = (s["family"], s["size"], s["doors"], s["scale"], s["method"])
+        key = (s["family"], s["size"], s["doors"], s["scale"], _method(s))
         by.setdefault(key, {})[_engine_name(s)] = s
     lines = ["| family | size | doors | costs | method | " + " | ".join(
         f"{e} median s" for e in engines) + " | same regrets |",
@@ -430,6 +435,11 @@ def _versus(summary: list[dict]) -> str:
         lines.append(f"| {family} | {size} | {doors} | x{scale} | {method} | "
                      + " | ".join(cells) + f" | {same} |")
     return "\n".join(lines) + "\n" if len(lines) > 2 else ""
+
+
+def _method(s: dict) -> str:
+    """The method, with the tie-breaks its runs applied (none in CSVs from before them)."""
+    return s["method"] + (f", ties {s['ties']}" if s.get("ties") else "")
 
 
 def _engine_name(s: dict) -> str:

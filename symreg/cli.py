@@ -321,7 +321,7 @@ def _bench(args) -> int:
     else:
         config = BenchConfig(args.family, args.sizes, args.doors, args.seeds, args.engines,
                              args.backends, args.methods, args.timeout, args.max_memory,
-                             args.paired, args.cost_scales)
+                             args.paired, args.cost_scales, args.tie_break)
         if not config.runs():
             raise SymregError("no configuration to run: every door count exceeds what its "
                               "size can hold")
@@ -500,6 +500,9 @@ def _arguments() -> argparse.ArgumentParser:
     p.add_argument("--engines", nargs="+", choices=ENGINES, default=["symbolic"])
     p.add_argument("--backends", nargs="+", choices=("cudd", "autoref"), default=["cudd"])
     p.add_argument("--methods", nargs="+", choices=METHODS, default=["exact"])
+    p.add_argument("--tie-break", choices=TIE_BREAKS, default=None,
+                   help="for exact and worst-case (default worst-case; the table names the "
+                        "tie-break each run applied)")
     p.add_argument("--timeout", type=float, default=300.0, metavar="SECONDS",
                    help="per run (default 300)")
     p.add_argument("--max-memory", type=_positive, default=None, metavar="MiB",

@@ -14,7 +14,8 @@ def format_solution(s: Solution) -> str:
     lines = [f"{head}: regret {ev.regret}" if ev.winning else
              f"{head}: the strategy does not guarantee the task: {ev.failure}"]
     if ev.winning:
-        lines.append(f"  worst-case cost {ev.worst_case_cost}, best-case cost {ev.best_case_cost}")
+        lines.append(f"  worst-case cost {ev.worst_case_cost}, best-case cost {ev.best_case_cost}"
+                     + _ties(s))
         w = ev.witness
         lines.append(f"  regret attained {_where(w)}: path {' '.join(w.path)} costs {w.cost}, "
                      f"the best response {w.best_response_cost}")
@@ -22,6 +23,16 @@ def format_solution(s: Solution) -> str:
         lines.append(f"  {describe_claim(s.claimed_regret)}")
     lines.append(f"  {s.seconds:.3f} s")
     return "\n".join(lines)
+
+
+def _ties(s: Solution) -> str:
+    """Which strategy of the method's value this is (docs/design.md, "Tie-break")."""
+    unbroken = s.stats.get("ties_unbroken")
+    if unbroken:
+        return f" (ties not broken: {unbroken})"
+    if s.tie_break in (None, "none"):
+        return ""
+    return f" (least {s.tie_break} cost among the strategies attaining the value)"
 
 
 def _where(w) -> str:

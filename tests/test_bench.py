@@ -25,8 +25,8 @@ def test_tiny_bench_through_the_cli(tmp_path, capsys):
                  "-o", str(out), "--plot", str(png)])
     assert code == 0
     captured = capsys.readouterr()
-    assert "| city | 3 | 2 | x1 | symbolic/cudd | exact | 1/1 |" in captured.out
-    assert "| city | 3 | 2 | x1 | explicit | exact | 1/1 |" in captured.out
+    assert "| city | 3 | 2 | x1 | symbolic/cudd | exact, ties worst-case | 1/1 |" in captured.out
+    assert "| city | 3 | 2 | x1 | explicit | exact, ties worst-case | 1/1 |" in captured.out
     assert "same regrets" in captured.out
     assert len([l for l in captured.err.splitlines() if l.startswith("[")]) == 2  # progress
     with open(out) as f:

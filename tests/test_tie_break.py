@@ -271,3 +271,26 @@ def test_edited_tie_break_is_refused(tmp_path):
     out.write_text(json.dumps(doc))
     with pytest.raises(SymregError, match="tie-break 'cheapest'"):
         read(out)
+
+
+@settings(max_examples=100, deadline=None, derandomize=True,
+          suppress_health_check=list(HealthCheck))
+@given(worlds(max_regions=6, max_doors=4, patterns=False, max_cost=30, max_environments=0,
+              chain=True))
+def test_search_tie_break_on_door_worlds_with_metric_costs(world):
+    """With every cost positive the search breaks ties itself, on the moves and the order the
+    explicit engine uses: the same strategy on every vertex it visits, so the same values and
+    the same witness, and the tie-broken strategy moves as the explicit one does."""
+    assume(all(e.cost > 0 for e in world.edges))
+    spec = parse(to_srg(world), "doors.srg")
+    explicit, search = ExplicitEngine(spec), SearchEngine(spec)
+    for method in TIED:
+        for tie_break in ("worst-case", "best-case"):
+            ref, got = explicit.solve(method, tie_break), search.solve(method, tie_break)
+            assert got.engine == "search" and got.tie_break == tie_break, got.stats
+            assert outcome(got) == outcome(ref), (method, tie_break, to_srg(world))
+            if ref.strategy is None:
+                continue
+            assert got.evaluation.witness == ref.evaluation.witness, (method, tie_break)
+            for v in reached(explicit, ref.strategy.choose):
+                assert got.strategy.choose(v) == ref.strategy.choose(v), (method, tie_break, v)

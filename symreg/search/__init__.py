@@ -192,9 +192,9 @@ class SearchEngine:
         except OverBudget:
             if self.budget is not None:
                 raise
-            stats["ties_unbroken"] = (f"ties among the moves that attain the regret value "
-                                      f"need more than {tests} tests or {vertices} vertices "
-                                      "(--engine symbolic breaks them)")
+            stats["ties_unbroken"] = (f"the moves attaining the value need more than {tests} "
+                                      f"tests or {vertices} vertices to compare; --engine "
+                                      "symbolic breaks ties")
             return game.choose
         finally:
             game.budget = budget
