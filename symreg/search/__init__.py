@@ -203,9 +203,13 @@ class SearchEngine:
     def _evaluate(self, game: Optional[Game], choose, stats: dict):
         """(strategy, its exact evaluation): vertex by vertex within the budget, else by the
         bounded searches over its plays, else on BDDs (``stats["evaluation"]`` says which);
-        (None, None) for a free-space plan too large to value vertex by vertex."""
+        (None, None) for a free-space plan too large to value vertex by vertex. A tie-broken
+        strategy is valued vertex by vertex without a budget: it visits only vertices its
+        recursion scored, within that recursion's budget, and the other two ways value the
+        search's own strategy."""
         budget = EVALUATION_BUDGET // len(self.dist.back)
-        evaluation = evaluate(self.dist, choose, self.roots, budget)
+        tie_broken = game is not None and choose != game.choose
+        evaluation = evaluate(self.dist, choose, self.roots, INF if tie_broken else budget)
         if evaluation is not None:
             stats["evaluation"] = "search"
             return SearchStrategy(self.dist, choose), evaluation
