@@ -147,11 +147,14 @@ class SearchEngine:
         try:
             game = None if method == "optimistic" else self._search(method, stats)
             choose = game.choose if game else self._free_space_plan()
+            own = None   # the search's own strategy, valued vertex by vertex before a tie-break
+            t0 = time.perf_counter()
             if game and tie_break != "none":
-                choose = self._tie_break(game, tie_break, stats)
+                own = self._tie_break(game, tie_break, stats)
+                choose = own[0]
             t1 = time.perf_counter()
             with self.progress.phase("exact evaluation"):
-                strategy, evaluation = self._evaluate(game, choose, stats)
+                strategy, evaluation = self._evaluate(game, choose, stats, own)
         except OverBudget:
             tried = sum(self.phases.values()) + time.perf_counter() - start
             return self._delegate(method, f"the first try ran past its budget of {self.budget} "
@@ -170,20 +173,34 @@ class SearchEngine:
                                            else evaluation.best_case_cost):
             raise AssertionError(f"tie-break score {score} but the strategy's {tie_break} "
                                  f"cost differs")
-        phases = dict(self.phases, synthesis=t1 - start, evaluation=t2 - t1)
+        phases = dict(self.phases, synthesis=t0 - start, evaluation=t2 - t1)
+        if own is not None:
+            phases["tie_break"] = t1 - t0
         if "ties_unbroken" in stats:
             tie_break = "none"
         return Solution(world=self.world.name, method=method, engine=self.name, winnable=True,
                         tie_break=tie_break, evaluation=evaluation, strategy=strategy,
                         seconds=sum(phases.values()), stats=self._stats(dict(stats, phases=phases)))
 
-    def _tie_break(self, game: Game, order, stats: dict):
-        """The tie-broken strategy's moves (``tiebreak.py``), or the search's own strategy with
-        ``stats["ties_unbroken"]`` saying why ties stay unbroken (the solution's tie-break
-        is then "none"). The tie-break may cost about what
-        the search did: as many tests again, and a vertex for each vertex the search ranked
-        (dense worlds have a large part where many moves attain the value)."""
-        tests, vertices = max(FIRST_TRY, game.tests), max(10 * FIRST_TRY, len(game.lo))
+    def _tie_break(self, game: Game, order, stats: dict) -> tuple:
+        """(the tie-broken strategy's moves, ``tiebreak.py``, or the search's own strategy,
+        and the search's own strategy's vertex-by-vertex evaluation or None). Where the
+        search's own strategy is too large to value vertex by vertex (facts seen on the way
+        multiply its vertices), so is the part of the arena where moves attain the value, and
+        ties stay unbroken: ``stats["ties_unbroken"]`` says why (the solution's tie-break is
+        then "none"). Else the tie-break may cost half what the search did, in tests and in
+        vertices, or a fixed allowance where that is more (8x8 city with 49 doors, seed 3:
+        with no limit the attempt took 67 s and 11 GB where the search took 7 s)."""
+        own = evaluate(self.dist, game.choose, self.roots,
+                       EVALUATION_BUDGET // len(self.dist.back))
+        if own is None:
+            if self.budget is not None:
+                raise OverBudget
+            stats["ties_unbroken"] = ("the search's strategy visits too many knowledge states "
+                                      "to compare strategies on them; --engine symbolic "
+                                      "breaks ties")
+            return game.choose, None
+        tests = vertices = max(10 * FIRST_TRY, game.tests // 2)
         tie, budget = TieBreak(game, order, vertices), game.budget
         game.budget = game.tests + tests if budget is None else budget
         try:
@@ -195,21 +212,24 @@ class SearchEngine:
             stats["ties_unbroken"] = (f"the moves attaining the value need more than {tests} "
                                       f"tests or {vertices} vertices to compare; --engine "
                                       "symbolic breaks ties")
-            return game.choose
+            return game.choose, own
         finally:
             game.budget = budget
-        return tie.choose
+        return tie.choose, own
 
-    def _evaluate(self, game: Optional[Game], choose, stats: dict):
+    def _evaluate(self, game: Optional[Game], choose, stats: dict, own: Optional[tuple] = None):
         """(strategy, its exact evaluation): vertex by vertex within the budget, else by the
         bounded searches over its plays, else on BDDs (``stats["evaluation"]`` says which);
         (None, None) for a free-space plan too large to value vertex by vertex. A tie-broken
         strategy is valued vertex by vertex without a budget: it visits only vertices its
         recursion scored, within that recursion's budget, and the other two ways value the
-        search's own strategy."""
+        search's own strategy. ``own``: what ``_tie_break`` found of the search's own."""
         budget = EVALUATION_BUDGET // len(self.dist.back)
         tie_broken = game is not None and choose != game.choose
-        evaluation = evaluate(self.dist, choose, self.roots, INF if tie_broken else budget)
+        if own is not None and not tie_broken:
+            evaluation = own[1]      # valued already (None: too large for this way)
+        else:
+            evaluation = evaluate(self.dist, choose, self.roots, INF if tie_broken else budget)
         if evaluation is not None:
             stats["evaluation"] = "search"
             return SearchStrategy(self.dist, choose), evaluation
