@@ -72,12 +72,6 @@ def format_comparison(rows: list[dict], unfinished=()) -> str:
     widths = [max(len(row[i]) for row in table) for i in range(len(header))]
     lines = ["| " + " | ".join(c.ljust(w) for c, w in zip(row, widths)) + " |" for row in table]
     lines.insert(1, "|" + "|".join("-" * (w + 2) for w in widths) + "|")
-    ties: dict[str, list[str]] = {}
-    for j in rows:
-        if j.get("tie_break"):
-            ties.setdefault(j["tie_break"], []).append(j["method"])
-    if ties:
-        lines.append("tie-break: " + "; ".join(f"{t} for {', '.join(m)}" for t, m in ties.items()))
     sampled = next((j for j in rows if j["sample_seed"] is not None), None)
     if sampled:
         lines.append(f"mean cost and failures: over a sample of {sampled['environments']} "
@@ -85,6 +79,12 @@ def format_comparison(rows: list[dict], unfinished=()) -> str:
     if unfinished:
         lines.append(f"stopped by the time limit: {unfinished[0]} did not finish"
                      + (f"; {', '.join(unfinished[1:])} did not start" if unfinished[1:] else ""))
+    ties: dict[str, list[str]] = {}
+    for j in rows:
+        if j.get("tie_break"):
+            ties.setdefault(j["tie_break"], []).append(j["method"])
+    if ties:
+        lines.append("tie-break: " + "; ".join(f"{t} for {', '.join(m)}" for t, m in ties.items()))
     return "\n".join(lines)
 
 

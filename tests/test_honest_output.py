@@ -87,6 +87,7 @@ def test_compare_keeps_the_rows_that_finished(cli, srg_file, monkeypatch):
     assert lines[3].split("|")[1:3] == [" paper      ", " time limit "]
     assert lines[4].split("|")[1:3] == [" worst-case ", " not run    "]
     assert lines[5] == "stopped by the time limit: paper did not finish; worst-case did not start"
+    assert lines[6] == "tie-break: worst-case for exact"   # paper has none; worst-case not run
     as_json = json.loads(cli("compare", srg_file(TRAP), "--methods", "exact,paper", "--json").out)
     assert as_json[1] == {"method": "paper", "finished": False}
 

@@ -4,8 +4,10 @@ For worlds whose hidden facts are all doors, where winning is monotone and B(K) 
 single-world distance (Fact 3). Its work follows the strategy it proves, not the number of
 knowledge sets: per knowledge, fixed-world distances give a lower and an upper bound on the
 regret-to-go (``bounds.py``), null-window tests with memoised bounds close the gap
-(``game.py``), and the strategy is evaluated exactly (``evaluate.py``, ``bounded.py``). Methods ``exact`` and ``worst-case`` are solved so; ``optimistic`` is the
-free-space planner's plan per knowledge; ``paper`` (Algorithm 1 needs every value layer), and
+(``game.py``), and the strategy is evaluated exactly (``evaluate.py``, ``bounded.py``).
+Methods ``exact`` and ``worst-case`` are solved so, their ties broken among the attaining moves
+where that is affordable (``tiebreak.py``); ``optimistic`` is the free-space planner's plan per
+knowledge; ``paper`` (Algorithm 1 needs every value layer), and
 worlds with successor patterns, go to the symbolic engine, and the solution says so
 (``fallback``).
 """
