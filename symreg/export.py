@@ -18,8 +18,8 @@ from pathlib import Path
 
 from .errors import SymregError
 from .files import write_atomic
-from .strategy import StrategyFile, cube
-from .symbolic.encoding import Layout
+from .strategy import StrategyFile
+from .symbolic.encoding import Layout, code
 
 FORMATS = ("dot", "svg", "json", "dddmp")
 
@@ -34,12 +34,12 @@ class _Diagram:
         L = self.layout
         stages = len(doc["stages"]["step"])
         self.variables = [
-            ("region", [(r, cube(self.bdd, L.x, i)) for i, r in enumerate(self.regions)]),
-            ("task stage", [(f"q{q}", cube(self.bdd, L.q, q)) for q in range(stages)])]
+            ("region", [(r, code(self.bdd, L.x, i)) for i, r in enumerate(self.regions)]),
+            ("task stage", [(f"q{q}", code(self.bdd, L.q, q)) for q in range(stages)])]
         for f, (name, _, domain, _) in enumerate(doc["facts"]):
             known = self.bdd.var(L.known[f])
-            values = [("unknown", ~known & cube(self.bdd, L.value[f], 0))]
-            values += [(v, known & cube(self.bdd, L.value[f], i)) for i, v in enumerate(domain)]
+            values = [("unknown", ~known & code(self.bdd, L.value[f], 0))]
+            values += [(v, known & code(self.bdd, L.value[f], i)) for i, v in enumerate(domain)]
             self.variables.append((name, values))
         self.nodes: list[tuple[str, list]] = []   # (label, [(edge label, child id)]) or leaves
         self.memo: dict = {}

@@ -23,7 +23,7 @@ from .files import write_atomic
 from .model import World
 from .symbolic.arena import SymbolicArena
 from .symbolic.backend import Backend
-from .symbolic.encoding import Encoding, Layout
+from .symbolic.encoding import Encoding, Layout, code
 
 FORMAT = "symreg-strategy"
 VERSION = 2
@@ -101,14 +101,6 @@ def from_nodes(bdd, nodes: list, roots: dict, order: list[str]) -> dict:
     return {name: built[i] for name, i in roots.items()}
 
 
-def cube(bdd, bits, n: int):
-    """The assignment of ``bits`` that encodes the number ``n`` (bit i is 2**i)."""
-    u = bdd.true
-    for i, b in enumerate(bits):
-        u &= bdd.var(b) if (n >> i) & 1 else ~bdd.var(b)
-    return u
-
-
 # ----- writing ------------------------------------------------------------------------------
 def save(solution, engine, path: str | Path) -> None:
     """Write the solution's strategy (from either engine) as a strategy file."""
@@ -180,7 +172,7 @@ class StrategyFile:
                            list(layout.order))
         listed = bdd.false
         for i in range(len(self.doc["regions"])):
-            listed |= cube(bdd, layout.xp, i)
+            listed |= code(bdd, layout.xp, i)
         if roots["moves"] & ~listed != bdd.false:
             raise StrategyFileError(f"{self.path} is damaged: a move leads to a region it does "
                                     "not list")

@@ -28,7 +28,7 @@ from ..parser import Spec
 from ..play import play
 from ..progress import SILENT, Progress
 from ..reason import unwinnable_reason
-from ..result import Run, Solution
+from ..result import Evaluation, Run, Solution
 from ..symbolic import SymbolicStrategy
 from ..symbolic.layers import extract, value_layers
 from .bounds import INF, Distances
@@ -149,14 +149,14 @@ class SearchEngine:
         try:
             game = None if method == "optimistic" else self._search(method, stats)
             choose = game.choose if game else self._free_space_plan()
-            own = None   # the search's own strategy, valued vertex by vertex before a tie-break
+            tied = game is not None and tie_break != "none"
             t0 = time.perf_counter()
-            if game and tie_break != "none":
-                own = self._tie_break(game, tie_break, stats)
-                choose = own[0]
+            own = None   # the search's own strategy, valued vertex by vertex before a tie-break
+            if tied:
+                choose, own = self._tie_break(game, tie_break, stats)
             t1 = time.perf_counter()
             with self.progress.phase("exact evaluation"):
-                strategy, evaluation = self._evaluate(game, choose, stats, own)
+                strategy, evaluation = self._evaluate(game, choose, stats, tied, own)
         except OverBudget:
             tried = sum(self.phases.values()) + time.perf_counter() - start
             return self._delegate(method, f"the first try ran past its budget of {self.budget} "
@@ -176,7 +176,7 @@ class SearchEngine:
             raise AssertionError(f"tie-break score {score} but the strategy's {tie_break} "
                                  f"cost differs")
         phases = dict(self.phases, synthesis=t0 - start, evaluation=t2 - t1)
-        if own is not None:
+        if tied:
             phases["tie_break"] = t1 - t0
         if "ties_unbroken" in stats:
             tie_break = "none"
@@ -219,17 +219,19 @@ class SearchEngine:
             game.budget = budget
         return tie.choose, own
 
-    def _evaluate(self, game: Optional[Game], choose, stats: dict, own: Optional[tuple] = None):
+    def _evaluate(self, game: Optional[Game], choose, stats: dict, tied: bool = False,
+                  own: Optional[Evaluation] = None):
         """(strategy, its exact evaluation): vertex by vertex within the budget, else by the
         bounded searches over its plays, else on BDDs (``stats["evaluation"]`` says which);
         (None, None) for a free-space plan too large to value vertex by vertex. A tie-broken
         strategy is valued vertex by vertex without a budget: it visits only vertices its
         recursion scored, within that recursion's budget, and the other two ways value the
-        search's own strategy. ``own``: what ``_tie_break`` found of the search's own."""
+        search's own strategy. ``tied``: ``_tie_break`` valued the search's own strategy
+        already (``own``; None: too large for this way)."""
         budget = EVALUATION_BUDGET // len(self.dist.back)
         tie_broken = game is not None and choose != game.choose
-        if own is not None and not tie_broken:
-            evaluation = own[1]      # valued already (None: too large for this way)
+        if tied and not tie_broken:
+            evaluation = own
         else:
             evaluation = evaluate(self.dist, choose, self.roots, INF if tie_broken else budget)
         if evaluation is not None:

@@ -62,6 +62,15 @@ class Layout:
         return sum(1 << i for i, b in enumerate(self.xp) if assignment.get(b, False))
 
 
+def code(bdd: Backend, bits: Iterable[str], n: int):
+    """The BDD of ``bits == n`` in ``bdd`` (bit 0 least significant); also for strategy files
+    and exports, which have a layout but no world."""
+    u = bdd.true
+    for i, b in enumerate(bits):
+        u &= bdd.var(b) if (n >> i) & 1 else ~bdd.var(b)
+    return u
+
+
 def _bit_values(bits, n: int) -> dict[str, bool]:
     return {b: bool((n >> i) & 1) for i, b in enumerate(bits)}
 
@@ -94,11 +103,7 @@ class Encoding:
     # ----- integers as cubes ---------------------------------------------------------------
     def code(self, bits: Iterable[str], n: int):
         """The BDD of ``bits == n`` (bit 0 least significant)."""
-        bdd = self.bdd
-        u = bdd.true
-        for i, b in enumerate(bits):
-            u &= bdd.var(b) if (n >> i) & 1 else ~bdd.var(b)
-        return u
+        return code(self.bdd, bits, n)
 
     def below(self, bits: tuple[str, ...], n: int):
         """The BDD of ``bits < n``."""
