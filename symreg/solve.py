@@ -32,10 +32,11 @@ def make_engine(spec: Spec, engine: str = "auto", backend: str = "cudd",
     ``max_memory`` is in bytes (CUDD's limit for the symbolic engine, the process's resident
     size for the search engine); ``backend`` and ``reorder`` concern BDDs only."""
     if engine == "auto":
-        from .search import FIRST_TRY, SearchEngine, dense, supports
-        if supports(spec.world):
-            return SearchEngine(spec, backend=backend, progress=progress, max_memory=max_memory,
-                                budget=None if dense(spec.world) else FIRST_TRY)
+        from .search import FIRST_TRY, SearchEngine, dense
+        search = SearchEngine(spec, backend=backend, progress=progress, max_memory=max_memory,
+                              budget=None if dense(spec.world) else FIRST_TRY)
+        if search.fallback_reason is None:
+            return search
         engine = "symbolic"
     if engine == "explicit":
         from .explicit import ExplicitEngine

@@ -1,6 +1,7 @@
 """The search engine against the explicit reference engine (itself checked against the brute
-force of eq. (6)) and the symbolic engine, on random door worlds: dense doors, metric costs,
-zero-cost edges (cycles), binding winning-move restrictions, unwinnable worlds.
+force of eq. (6)) and the symbolic engine, on random door worlds (dense doors, metric costs,
+zero-cost edges (cycles), binding winning-move restrictions, unwinnable worlds) and worlds with
+successor patterns (random ones, and the pattern grids of ``generate patterns``).
 
 The search is tested here with the tie-break "none" (tie-breaks: test_tie_break.py).
 Strategies of the same value may differ between engines (ties), so the search strategy is
@@ -18,6 +19,7 @@ from hypothesis import HealthCheck, given, settings
 from symreg.engine import Engine, Strategy
 from symreg.explicit import ExplicitEngine
 from symreg.explicit.evaluate import evaluate
+from symreg.generate import patterns
 from symreg.parser import parse
 from symreg.printer import to_srg
 from symreg.search import SearchEngine
@@ -97,7 +99,34 @@ def test_many_random_worlds(world):
     check_against_explicit(world)
 
 
+@settings(max_examples=200, **SETTINGS)
+@given(worlds(max_regions=6, max_doors=3, patterns=True, max_cost=8, chain=True))
+def test_pattern_worlds(world):
+    """Where the winning-move restriction cannot bind the search solves pattern worlds itself
+    (B over the completions of K, one path in one world); elsewhere it says it falls back."""
+    spec = parse(to_srg(world), "<random>")
+    search = SearchEngine(spec)
+    if search.fallback_reason is None:
+        check_against_explicit(world)
+    else:
+        assert "patterns" in search.fallback_reason
+        got = search.solve("exact", "none")
+        assert got.engine == "symbolic" and got.stats["fallback"].endswith(search.fallback_reason)
+
+
+@pytest.mark.parametrize("size,k,seed", [(3, k, seed) for k in (1, 2) for seed in range(4)]
+                         + [(4, k, seed) for k in (3, 6) for seed in range(6)])
+def test_pattern_grids(size, k, seed):
+    """The paper's own model: every cell's streets known, k cells with three successor
+    patterns. Their options share the cell's tree streets, so winning cannot bind."""
+    world = patterns(size, k, seed)
+    assert SearchEngine(parse(to_srg(world), "grid")).fallback_reason is None
+    check_against_explicit(world)
+
+
 def test_patterns_and_paper_fall_back_to_symbolic():
+    """A pattern without a passage common to its options: entering s may bind (the robot
+    must know s's pattern to move on), so the search hands the world over."""
     pattern = parse('region s\nregion a : goal\nregion b\nstart s\nedge s -> a cost 1\n'
                     'edge s -> b cost 1\nedge b -> a cost 1\nsuccessors s : {a} | {b}\n'
                     'task "F goal"\n', "p")
@@ -111,12 +140,17 @@ def test_patterns_and_paper_fall_back_to_symbolic():
     assert paper.claimed_regret == ExplicitEngine(door).solve("paper").claimed_regret
 
 
-def test_auto_picks_search_for_door_worlds_and_symbolic_for_patterns():
+def test_auto_picks_search_unless_patterns_may_bind():
     door = parse(BINDING["trap"], "trap")
-    pattern = parse('region s\nregion a : goal\nstart s\nedge s -> a cost 1\n'
-                    'successors s : {a}\ntask "F goal"\n', "p")
+    free = parse('region s\nregion a : goal\nregion b\nstart s\nedge s -> a cost 1\n'
+                 'edge s -> b cost 1\nedge b -> a cost 1\nsuccessors s : {a} | {a, b}\n'
+                 'task "F goal"\n', "p")
+    bound = parse('region s\nregion a : goal\nregion b\nstart s\nedge s -> a cost 1\n'
+                  'edge s -> b cost 1\nedge b -> a cost 1\nsuccessors s : {a} | {b}\n'
+                  'task "F goal"\n', "p")
     assert make_engine(door).name == "search"
-    assert make_engine(pattern).name == "symbolic"
+    assert make_engine(free).name == "search"
+    assert make_engine(bound).name == "symbolic"
 
 
 @pytest.mark.parametrize("engine", ["explicit", "symbolic", "search"])
@@ -132,7 +166,9 @@ def test_engines_and_strategies_implement_the_protocols(engine):
 def test_evaluation_of_large_search_strategies(seed, way, monkeypatch):
     """Past its vertex budget the search's strategy is evaluated by bounded searches over its
     plays (regret, witness, best and worst case), or on BDDs (the proving moves, else the
-    symbolic sure-edge plan): the optimum, and values the explicit engine confirms."""
+    symbolic sure-edge plan): the optimum, and values the explicit engine confirms. With
+    patterns the symbolic sure-edge plan lacks passages the search's has, so the symbolic
+    engine solves the world instead, and says so."""
     import symreg.search
     monkeypatch.setattr(symreg.search, "evaluate", lambda *args: None)
     if way == "symbolic":
@@ -144,7 +180,11 @@ def test_evaluation_of_large_search_strategies(seed, way, monkeypatch):
         return
     for method in ("exact", "worst-case"):
         got, ref = search.solve(method, "none"), explicit.solve(method)
-        assert got.stats["evaluation"] == (way if method == "exact" else "symbolic")
+        expected = way if method == "exact" else "symbolic"
+        if expected == "symbolic" and not search.dist.monotone:
+            assert got.engine == "symbolic" and "too many" in got.stats["fallback"]
+        else:
+            assert got.stats["evaluation"] == expected
         again = evaluate(explicit.arena, explicit.best, got.strategy.choose)
         assert values(again) == values(got.evaluation), (method, to_srg(world))
         key = "regret" if method == "exact" else "worst_case_cost"
@@ -159,3 +199,25 @@ def test_first_try_past_its_budget_hands_the_world_to_the_symbolic_engine():
     tried = SearchEngine(spec, budget=0).solve("exact", "none")
     assert tried.engine == "symbolic" and "first try" in tried.stats["fallback"]
     assert tried.evaluation.regret == ExplicitEngine(spec).solve("exact").evaluation.regret
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_evaluation_of_large_search_strategies_with_patterns(seed, monkeypatch):
+    """With patterns the bounded searches value the strategy too (its worst case over every
+    vertex it reaches: no world keeps the sure-edge plan's passages as they are); past them the
+    world goes to the symbolic engine, and the solution says so."""
+    import symreg.search
+    monkeypatch.setattr(symreg.search, "evaluate", lambda *args: None)
+    world = patterns(4, 6, seed)
+    spec = parse(to_srg(world), "grid")
+    explicit, search = ExplicitEngine(spec), SearchEngine(spec)
+    got = search.solve("exact", "none")
+    assert got.engine == "search" and got.stats["evaluation"] == "bounded"
+    again = evaluate(explicit.arena, explicit.best, got.strategy.choose)
+    assert values(again) == values(got.evaluation), to_srg(world)
+    assert got.evaluation.regret == explicit.solve("exact").evaluation.regret
+    check_witness(search, got)
+    worst = search.solve("worst-case", "none")
+    assert worst.engine == "symbolic" and "too many knowledge states" in worst.stats["fallback"]
+    assert (worst.evaluation.worst_case_cost
+            == explicit.solve("worst-case").evaluation.worst_case_cost)

@@ -294,3 +294,27 @@ def test_search_tie_break_on_door_worlds_with_metric_costs(world):
             assert got.evaluation.witness == ref.evaluation.witness, (method, tie_break)
             for v in reached(explicit, ref.strategy.choose):
                 assert got.strategy.choose(v) == ref.strategy.choose(v), (method, tie_break, v)
+
+
+@settings(max_examples=100, deadline=None, derandomize=True,
+          suppress_health_check=list(HealthCheck))
+@given(worlds(max_regions=6, max_doors=3, patterns=True, max_cost=30, max_environments=0,
+              chain=True))
+def test_search_tie_break_on_pattern_worlds(world):
+    """With successor patterns too, where winning cannot bind: the explicit engine's strategy
+    on every vertex it visits, so the same values. (The witness may complete patterns it did
+    not see otherwise; test_search checks that it is a play attaining the regret.)"""
+    assume(all(e.cost > 0 for e in world.edges))
+    spec = parse(to_srg(world), "patterns.srg")
+    search = SearchEngine(spec)
+    assume(search.fallback_reason is None and any(f.kind == "pattern" for f in world.facts))
+    explicit = ExplicitEngine(spec)
+    for method in TIED:
+        for tie_break in ("worst-case", "best-case"):
+            ref, got = explicit.solve(method, tie_break), search.solve(method, tie_break)
+            assert got.engine == "search" and got.tie_break == tie_break, got.stats
+            assert outcome(got) == outcome(ref), (method, tie_break, to_srg(world))
+            if ref.strategy is None:
+                continue
+            for v in reached(explicit, ref.strategy.choose):
+                assert got.strategy.choose(v) == ref.strategy.choose(v), (method, tie_break, v)

@@ -23,7 +23,7 @@ from typing import Optional
 from ..engine import Method, check_method, check_tie_break, relation_by_play
 from ..errors import ResourceLimit
 from ..explicit.methods import optimistic_plan
-from ..model import CLOSED, World
+from ..model import World
 from ..parser import Spec
 from ..play import play
 from ..progress import SILENT, Progress
@@ -33,7 +33,7 @@ from ..symbolic import SymbolicStrategy
 from ..symbolic.layers import extract, value_layers
 from .bounds import INF, Distances
 from .bounded import bounded_evaluation
-from .evaluate import evaluate, key_of, knowledge
+from .evaluate import evaluate, key_of
 from .game import Game, Key, OverBudget, initial
 from .tiebreak import TieBreak
 
@@ -43,23 +43,18 @@ EVALUATION_BUDGET = 50_000_000
 takes over (each new knowledge there may cost a distance over the product graph)."""
 
 
-def supports(world: World) -> bool:
-    """Whether the search engine solves this world itself (every hidden fact a door)."""
-    return all(f.kind == "door" for f in world.facts)
-
-
 def dense(world: World) -> bool:
     """Where the search is the engine to run to the end: every door is two-way (a one-way door
     into a room that may trap the robot makes B a search of its own: corridor rooms with one-way
-    doors take the layers 37 s, the search over 120 s) and at least one passage in ten is a
-    door, or the map is small. ``--engine auto`` runs the search there; on other door worlds it
+    doors take the layers 37 s, the search over 120 s) and at least one passage in ten is
+    gated by a hidden fact, or the map is small. ``--engine auto`` runs the search there; on other door worlds it
     first tries the search within ``FIRST_TRY`` tests, then the symbolic layers, which do not
     mind facts that do not matter (BENCHMARKS.md: 32x32 cities with 120 doors, 6 % of their
     streets, take the search 0.05 s or 12 s by seed, the layers 3.5-4 s)."""
     doors = {(e.source, e.target, e.door) for e in world.edges if e.door is not None}
     if any((t, s, d) not in doors for s, t, d in doors):
         return False
-    return 10 * len(doors) >= len(world.edges) or len(world.regions) <= 64
+    return 10 * len(world.gates) >= len(world.edges) or len(world.regions) <= 64
 
 
 FIRST_TRY = 2000
@@ -94,18 +89,18 @@ class SearchEngine:
         self.spec, self.world, self.dfa = spec, spec.world, spec.automaton
         self.backend, self.progress, self.max_memory = backend, progress, max_memory
         self._fallback = None
-        if not supports(self.world):
-            self.fallback_reason = "successor patterns (the search handles door worlds)"
-            self.dist = None
-            self.phases = {}
-            return
-        self.fallback_reason = None
         with progress.phase("bounds"):
             self.dist = Distances(self.world, self.dfa)
-            self.roots = initial(self.dist)
-            self._winnable = all(self.dist.pessimistic(opened, s) < INF      # monotone winning
-                                 for s, _, opened in self.roots)
-        self.phases = {"bounds": time.perf_counter() - t0}
+            self.fallback_reason = None
+            if self.dist.binding and not self.dist.monotone:
+                self.fallback_reason = ("successor patterns where the winning-move restriction "
+                                        "may bind (the search handles those in door worlds)")
+                self.dist = None
+            else:
+                self.roots = initial(self.dist)
+                self._winnable = all(self.dist.pessimistic(opened, s) < INF  # cannot bind
+                                     for s, _, opened in self.roots)
+        self.phases = {} if self.dist is None else {"bounds": time.perf_counter() - t0}
 
     def _symbolic(self):
         if self._fallback is None:
@@ -164,8 +159,9 @@ class SearchEngine:
         finally:
             sys.setrecursionlimit(limit)
         if evaluation is None:
-            return self._delegate(method, "the free-space plan visits too many knowledge "
-                                  "states to evaluate them one by one", tie_break=tie_break)
+            return self._delegate(method, f"the {'strategy' if game else 'free-space plan'} "
+                                  "visits too many knowledge states to evaluate them one by "
+                                  "one", tie_break=tie_break)
         t2 = time.perf_counter()
         if method == "exact" and evaluation.regret != stats["value"]:
             raise AssertionError(f"search value {stats['value']} but strategy regret "
@@ -246,6 +242,8 @@ class SearchEngine:
             if evaluation is not None:
                 stats["evaluation"] = "bounded"
                 return SearchStrategy(self.dist, choose), evaluation
+        if not self.dist.monotone:  # the symbolic sure-edge plan lacks passages ours has
+            return None, None
         strategy, stats["evaluation"] = self._as_bdd(game), "symbolic"
         return strategy, self._symbolic().evaluate(strategy)
 
@@ -281,7 +279,7 @@ class SearchEngine:
             x, q = divmod(key[0], dist.nq)
             if q in dist.accepting:
                 return -1
-            target = plan(knowledge(key, len(world.facts))).get((world.region_names[x], q))
+            target = plan(dist.knowledge(key[1], key[2])).get((world.region_names[x], q))
             return -1 if target is None else world.region_index[target]
         return choose
 
@@ -289,19 +287,20 @@ class SearchEngine:
         """The search's strategy over the symbolic encoding: its proving moves, and elsewhere
         the canonical sure-edge plan (any shortest sure-edge plan keeps the bounds U)."""
         sym = self._symbolic()
-        enc, bdd, n = sym.enc, sym.bdd, len(self.world.facts)
+        enc, bdd = sym.enc, sym.bdd
         with bdd.guard():
             table = bdd.false
             for key, t in sorted(game.move.items()):
                 x, q = divmod(key[0], self.dist.nq)
-                table |= bdd.cube(enc.layout.move(x, q, knowledge(key, n), t))
+                table |= bdd.cube(enc.layout.move(x, q, self.dist.knowledge(*key[1:]), t))
             sure = value_layers(sym.arena, lambda c: enc.accepting, [0], reveal="none")
             plan = extract(sym.arena, sure, reveal="none")
             return SymbolicStrategy(enc, table | (plan & ~bdd.exist(list(enc.layout.xp), table)))
 
     def _stats(self, extra: dict) -> dict:
         stats = {"b_method": None if self.dist is None else
-                 ("winning-paths" if self.dist.binding else "fact3"),
+                 "winning-paths" if self.dist.binding else "fact3" if self.dist.monotone
+                 else "completion-paths",
                  "bdd_nodes": None, "backend": None}
         if self.dist is not None:
             extra["path_searches"] = self.dist.searches
@@ -321,8 +320,8 @@ class SearchEngine:
             return self._symbolic().best_response_cost(actual)
         if not self._winnable:
             return None
-        closed = sum(1 << f for f, v in enumerate(actual) if v == CLOSED)
-        return int(self.dist.best(closed))
+        known, opened = self.dist.masks(actual)
+        return int(self.dist.best(known & ~opened))
 
     def unwinnable_reason(self) -> str:
         return unwinnable_reason(self.world, self.dfa)

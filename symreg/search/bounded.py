@@ -10,8 +10,9 @@ the way multiplies them), this uses what the search proved instead:
 - best case: an A* over the strategy's plays, with d_opt(K) as its heuristic (no play from a
   vertex costs less; consistent, as knowledge only grows);
 - worst case: the most a play costs, where the strategy is the sure-edge plan in every vertex it
-  can still reach (no remembered move refines the knowledge): exactly d_pess there, the cost of
-  the plan in the world that closes every unknown door.
+  can still reach (no remembered move refines the knowledge) in a door world: exactly d_pess
+  there, the cost of the plan in the world that closes every unknown door. (With patterns no
+  world keeps the plan's passages as they are, so every vertex is visited.)
 
 Each search stops at a budget of vertices; then the caller falls back to the symbolic evaluation.
 """
@@ -23,7 +24,7 @@ from typing import Optional
 
 from ..result import Evaluation
 from .evaluate import witness_of
-from .game import Game, Key, OverBudget, outcomes
+from .game import Game, Key, OverBudget
 
 
 def bounded_evaluation(game: Game, roots: list[Key], value: float,
@@ -45,8 +46,8 @@ def _step(game: Game, v: Key) -> tuple[int, list[Key]]:
     s, known, opened = v
     x, q = divmod(s, d.nq)
     t = game.choose(v)
-    w = next(w for u, w, door in d.out[x] if u == t)
-    return w, outcomes(d.seen[t] & ~known, known, opened, t * d.nq + d.step[q][t])
+    w = next(w for u, w, _ in d.out[x] if u == t)
+    return w, d.outcomes(d.seen[t] & ~known, known, opened, t * d.nq + d.step[q][t])
 
 
 def _spend(counter: list) -> None:
@@ -107,7 +108,8 @@ def _worst_case(game: Game, v: Key, memo: dict, moved: set, counter) -> float:
     s, known, opened = v
     if _accepting(game, v):
         return 0
-    if not any(k & known == known and o & known == opened for k, o in moved):
+    if game.dist.monotone and not any(k & known == known and o & known == opened
+                                      for k, o in moved):
         memo[v] = game.dist.pessimistic(opened, s)   # the plan from here on
         return memo[v]
     _spend(counter)

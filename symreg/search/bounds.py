@@ -1,18 +1,21 @@
 """Fixed-world distances per knowledge, and the bounds on the regret-to-go they give.
 
-Door worlds only (``docs/design.md``, "Search engine"). Knowledge is two bitmasks over the doors,
-``known`` and ``opened`` (a subset of ``known``); a product state ``s = x * |Q| + q`` pairs a region
-with a task stage. Every distance is one to acceptance over the plain edges and a set of usable
-doors, memoised per such set (whole product graph at once when small, else an A* per state):
+``docs/design.md``, "Search engine". Knowledge is two bitmasks over *atoms*, one atom per door
+(the door is open) and one per value of a successor pattern (the pattern has that value):
+``known`` holds every atom of each known fact, ``opened`` its true ones. A passage exists under
+the atoms of its gate (``gate``, a mask; 0 for a passage that exists in every world), so every
+distance is one to acceptance over the passages whose gate meets a set of usable atoms, memoised
+per such set (whole product graph at once when small, else an A* per state). A product state
+``s = x * |Q| + q`` pairs a region with a task stage.
 
-- ``optimistic(closed, s)``: in T_opt(K), where every door K does not know is open (it depends
-  only on the doors known closed);
-- ``pessimistic(opened, s)``: over the edges that exist in every completion of K (plain edges
-  and doors known open); finite exactly on the winning region (monotone winning); ``plan``
-  gives its next region;
-- ``best(closed)``: B(K), the best response in hindsight, = opt_W(T_opt(K)) by Fact 3: the
-  optimistic distance from the start when the winning-move restriction cannot bind (checked once
-  for the world), else a cooperative search in T_opt(K) through winning moves.
+- ``optimistic(closed, s)``: over every passage some completion of K has (for doors, T_opt(K),
+  where every door K does not know is open); it depends only on the atoms known false;
+- ``pessimistic(opened, s)``: over the passages every completion of K has; finite exactly on
+  the winning region where winning cannot bind (``binding``); ``plan`` gives its next region;
+- ``best(closed)``: B(K), the best response in hindsight: the least distance from the start in
+  a completion of K where the winning-move restriction cannot bind (checked once for the world;
+  for doors this is T_opt(K), Fact 3), else, in door worlds, a cooperative search in T_opt(K)
+  through winning moves.
 
 With them, for a vertex v = (x, q, K) of the regret game, d_opt - B(K) <= V(v) <= d_pess - B(K).
 """
@@ -24,7 +27,7 @@ from array import array
 from functools import lru_cache
 
 from ..automaton import TaskAutomaton
-from ..model import World
+from ..model import CLOSED, OPEN, World
 
 INF = float("inf")
 WHOLE_GRAPH = 1024
@@ -43,73 +46,109 @@ class Distances:
         self.q0 = dfa.step(dfa.initial, world.labels(world.start))
         self.accepting = frozenset(dfa.accepting)
         self.step = [[dfa.step(q, world.labels(x)) for x in names] for q in range(nq)]
-        self.seen = [sum(1 << f for f in world.revealed_at[x]) for x in names]
-        door = world.fact_index
-        # out[x]: (target, cost, door bit or -1), the first edge to each target (as ``play``)
+        # atoms: fact f's values are atoms base[f] .. base[f] + width - 1 (a door: open only)
+        self.base, self.monotone, atom = [], True, 0
+        for f in world.facts:
+            self.base.append(atom)
+            atom += 1 if f.kind == "door" else len(f.domain)
+            self.monotone &= f.kind == "door"
+        self.all_atoms = (1 << atom) - 1
+        self.atoms = [self._values(i, range(len(f.domain)))
+                      for i, f in enumerate(world.facts)]
+        self.owner = [self.atoms[f] for f in range(len(world.facts)) for _ in
+                      range(1 if world.facts[f].kind == "door" else len(world.facts[f].domain))]
+        self.seen = [sum((self.atoms[f] for f in world.revealed_at[x]), 0) for x in names]
+        self.answers = {}   # a fact's lowest atom -> the opened atoms of its possible values
+        for f, fact in enumerate(world.facts):
+            self.answers[self.base[f]] = ((0, self.atoms[f]) if fact.kind == "door" else
+                                          tuple(1 << (self.base[f] + v)
+                                                for v in range(len(fact.domain))))
+        # out[x]: (target, cost, gate) for the first edge to each target (as ``play``)
         self.out: list[list[tuple[int, int, int]]] = []
         for x in names:
             first: dict[int, tuple[int, int, int]] = {}
             for e in world.out_edges[x]:
-                t = world.region_index[e.target]
-                first.setdefault(t, (t, e.cost, -1 if e.door is None else door[e.door]))
+                gate = self._gate(e)
+                if gate is not None:
+                    t = world.region_index[e.target]
+                    first.setdefault(t, (t, e.cost, gate))
             self.out.append(list(first.values()))
-        # back[s]: (predecessor product state, cost, door bit) over non-accepting predecessors
+        # back[s]: (predecessor product state, cost, gate) over non-accepting predecessors
         self.back: list[list[tuple[int, int, int]]] = [[] for _ in range(len(names) * nq)]
         for x, edges in enumerate(self.out):
             for q in range(nq):
                 if q in self.accepting:
                     continue
-                for t, w, d in edges:
-                    self.back[t * nq + self.step[q][t]].append((x * nq + q, w, d))
+                for t, w, gate in edges:
+                    self.back[t * nq + self.step[q][t]].append((x * nq + q, w, gate))
         self.searches = 0
         self.best = lru_cache(maxsize=None)(self._best)
-        self.all_doors = (1 << len(world.facts)) - 1
         self.targets = [s for s in range(len(self.back)) if s % nq in self.accepting]
-        self.door_back: list[list[tuple[int, int, int]]] = [[] for _ in world.facts]
+        self.atom_back: list[list[tuple[int, int, int]]] = [[] for _ in range(atom)]
         for s, preds in enumerate(self.back):
-            for p, w, d in preds:
-                if d >= 0:
-                    self.door_back[d].append((s, p, w))
-        self._graphs: dict[int, object] = {}   # usable doors -> distances (rows, or A*'s memo)
+            for p, w, gate in preds:
+                for a in range(gate.bit_length()):
+                    if (gate >> a) & 1:
+                        self.atom_back[a].append((s, p, w))
+        self._graphs: dict[int, object] = {}   # usable atoms -> distances (rows, or A*'s memo)
         far = sum(w for edges in self.out for _, w, _ in edges) * nq + 1
         self.far = far if far < 2**31 else None  # no distance reaches it: a row's INF
-        everything, _ = self._backward(self.all_doors)    # A*'s heuristic
+        everything, _ = self._backward(self.all_atoms)    # A*'s heuristic
         plain, _ = self._backward(0)
         self.heuristic, self.plain = everything, plain
         self.binding = any(d < INF and plain[s] == INF for s, d in enumerate(everything))
+        self._worlds: dict[int, int] = {}  # closed -> the atoms B's play left possible
+
+    def _values(self, f: int, values) -> int:
+        """The atoms of fact f's ``values`` (a door's closed value has none)."""
+        if self.world.facts[f].kind == "door":
+            return (1 << self.base[f]) if OPEN in values else 0
+        return sum(1 << (self.base[f] + v) for v in values)
+
+    def _gate(self, edge) -> int | None:
+        """The atoms under which ``edge`` exists: 0 where it exists in every world (plain, or
+        to a target every pattern of its source allows), None where in none."""
+        gate = self.world.gates.get(edge)
+        if gate is None:
+            return 0
+        f, values = gate
+        if not values:
+            return None
+        if self.world.facts[f].kind == "pattern" and len(values) == len(self.world.facts[f].domain):
+            return 0
+        return self._values(f, values)
 
     @property
     def start(self) -> int:
         return self.x0 * self.nq + self.q0
 
     def optimistic(self, closed: int, s: int) -> float:
-        """d_opt(K) at s, for the K whose doors known closed are ``closed``."""
-        return self._at(self.all_doors & ~closed, s)[0]
+        """d_opt(K) at s, for the K whose atoms known false are ``closed``."""
+        return self._at(self.all_atoms & ~closed, s)[0]
 
     def pessimistic(self, opened: int, s: int) -> float:
-        """d_pess(K) at s, for the K whose doors known open are ``opened``."""
+        """d_pess(K) at s, for the K whose atoms known true are ``opened`` (a pattern K does
+        not know allows only the passages all its values have: plain ones)."""
         return self._at(opened, s)[0]
 
     def plan(self, opened: int, s: int) -> int:
         """The next region of the sure-edge plan at s (-1: none)."""
         return self._at(opened, s)[1]
 
-    def path_doors(self, usable: int, s: int) -> int:
-        """The doors on the shortest path from s over the doors ``usable``."""
-        doors, nq = 0, self.nq
+    def path_gates(self, usable: int, s: int) -> int:
+        """The gates of the passages on the shortest path from s over the atoms ``usable``."""
+        gates, nq = 0, self.nq
         while s % nq not in self.accepting:
             t = self._at(usable, s)[1]
             if t < 0:
                 break
             x, q = divmod(s, nq)
-            door = next(door for u, _, door in self.out[x] if u == t)
-            if door >= 0:
-                doors |= 1 << door
+            gates |= next(gate for u, _, gate in self.out[x] if u == t)
             s = t * nq + self.step[q][t]
-        return doors
+        return gates
 
     def _at(self, usable: int, s: int) -> tuple[float, int]:
-        """(distance to acceptance, next region) at s over the plain edges and the doors in
+        """(distance to acceptance, next region) at s over the passages whose gate meets
         ``usable``: small product graphs get every state at once, large ones an A* per state."""
         entry = self._graphs.get(usable)
         if len(self.back) <= WHOLE_GRAPH:
@@ -122,9 +161,9 @@ class Distances:
         return self._astar(entry, s, usable)
 
     def _whole(self, usable: int) -> tuple[list, list]:
-        """Every state's distance with the doors ``usable``: from the nearest mask already
-        known that has a subset of them (dropping lowest doors first), by inserting the missing
-        doors one at a time (distances only fall: a Dijkstra from the improved states)."""
+        """Every state's distance with the atoms ``usable``: from the nearest mask already
+        known that has a subset of them (dropping lowest atoms first), by inserting the missing
+        atoms one at a time (distances only fall: a Dijkstra from the improved states)."""
         chain = [usable]
         while chain[-1] and chain[-1] not in self._graphs:
             chain.append(chain[-1] & (chain[-1] - 1))
@@ -134,10 +173,10 @@ class Distances:
         nq, back = self.nq, self.back
         while chain:
             mask = chain.pop()
-            door = (mask & -mask).bit_length() - 1
-            heap = [(dist[s] + w, p, s) for s, p, w in self.door_back[door]
+            atom = (mask & -mask).bit_length() - 1
+            heap = [(dist[s] + w, p, s) for s, p, w in self.atom_back[atom]
                     if dist[s] + w < dist[p]]
-            if heap:                        # else the door shortens nothing: share the lists
+            if heap:                        # else the atom shortens nothing: share the lists
                 dist, nxt = dist[:], nxt[:]
                 for d, p, s in heap:
                     if d < dist[p]:
@@ -149,7 +188,7 @@ class Distances:
                 if d > dist[u]:
                     continue
                 for p, w, gate in back[u]:
-                    if d + w < dist[p] and (gate < 0 or (mask >> gate) & 1):
+                    if d + w < dist[p] and (not gate or mask & gate):
                         dist[p], nxt[p] = d + w, u // nq
                         heapq.heappush(heap, (d + w, p))
             self.searches += 1
@@ -158,14 +197,14 @@ class Distances:
 
     def _rows(self, dist: list, nxt: list):
         """A distance row and a next-region row as machine integers where every distance fits
-        (the rows per usable-door set are most of the search's memory: half of it so)."""
+        (the rows per usable-atom set are most of the search's memory: half of it so)."""
         if self.far is None:
             return dist, nxt
         return (array("i", [self.far if d == INF else d for d in dist]),
                 array("h" if len(self.out) < 2**15 else "i", nxt))
 
     def _astar(self, memo: dict, s: int, usable: int) -> tuple[float, int]:
-        """A* from s to acceptance with the every-door-open distance as its (consistent)
+        """A* from s to acceptance with the every-atom distance as its (consistent)
         heuristic; every state on the path found is memoised with its distance and next
         region, and a state already memoised ends the search there."""
         if s in memo:
@@ -196,8 +235,8 @@ class Distances:
                     heapq.heappush(heap, (d + memo[u][0], d, u, True))
                 continue
             x, q = divmod(u, nq)
-            for t, w, door in self.out[x]:
-                if door >= 0 and not (usable >> door) & 1:
+            for t, w, gate in self.out[x]:
+                if gate and not usable & gate:
                     continue
                 v, e = t * nq + self.step[q][t], d + w
                 if e < g.get(v, INF) and h[v] < INF:
@@ -208,7 +247,7 @@ class Distances:
 
     def _backward(self, usable: int) -> tuple[list, list]:
         """(distance to acceptance, next region on a shortest path) for every product state,
-        over the plain edges and the doors in ``usable``."""
+        over the passages whose gate meets ``usable``."""
         n, nq = len(self.back), self.nq
         dist, nxt = [INF] * n, [-1] * n
         heap = [(0, s) for s in self.targets]
@@ -220,17 +259,94 @@ class Distances:
             if done[s]:
                 continue
             done[s] = True
-            for p, w, door in self.back[s]:
-                if d + w < dist[p] and (door < 0 or (usable >> door) & 1):
+            for p, w, gate in self.back[s]:
+                if d + w < dist[p] and (not gate or usable & gate):
                     dist[p], nxt[p] = d + w, s // nq
                     heapq.heappush(heap, (d + w, p))
         return dist, nxt
 
     def _best(self, closed: int) -> float:
-        """B(K) for every K whose doors known closed are ``closed`` (Fact 3)."""
-        if not self.binding:
-            return self.optimistic(closed, self.start)
-        return self._cooperative(closed)
+        """B(K) for every K whose atoms known false are ``closed``."""
+        if self.binding:
+            return self._cooperative(closed)    # door worlds only (``SearchEngine``)
+        if self.monotone:
+            return self.optimistic(closed, self.start)     # T_opt(K), Fact 3
+        return self._consistent(closed)
+
+    def _consistent(self, closed: int) -> float:
+        """The least distance from the start over the completions T of K, which is B(K) where
+        winning cannot bind (every move into a state that reaches acceptance wins, so
+        opt(T) = d_T). One A* over (state, atoms still possible): leaving a pattern's region
+        keeps of its values those that have the passage, so the path is one in a single
+        world; d_opt(K) is its consistent heuristic. The atoms left possible are remembered:
+        their lowest value per fact is a world attaining B (``completion``)."""
+        nq, owner = self.nq, self.owner
+        heap = [(self.optimistic(closed, self.start), 0, self.start, self.all_atoms & ~closed)]
+        settled = set()
+        while heap:
+            _, d, s, possible = heapq.heappop(heap)
+            if (s, possible) in settled:
+                continue
+            settled.add((s, possible))
+            x, q = divmod(s, nq)
+            if q in self.accepting:
+                self._worlds[closed] = possible
+                return d
+            for t, w, gate in self.out[x]:
+                if gate:
+                    if not possible & gate:
+                        continue
+                    narrowed = possible & ~(owner[gate.bit_length() - 1] & ~gate)
+                else:
+                    narrowed = possible
+                u = t * nq + self.step[q][t]
+                h = self.optimistic(closed, u)
+                if h < INF:
+                    heapq.heappush(heap, (d + w + h, d + w, u, narrowed))
+        self._worlds[closed] = 0
+        return INF
+
+    # ----- knowledge ---------------------------------------------------------------------
+    def outcomes(self, new: int, known: int, opened: int, s: int) -> list[tuple[int, int, int]]:
+        """Every way of revealing the facts whose atoms are ``new``, at product state s, in
+        ``World.reveal``'s order (the lowest fact varies slowest, values in domain order)."""
+        subs = [0]
+        known |= new
+        while new:
+            low = (new & -new).bit_length() - 1
+            new &= ~self.owner[low]
+            subs = [a | c for a in subs for c in self.answers[low]]
+        return [(s, known, opened | sub) for sub in subs]
+
+    def masks(self, k) -> tuple[int, int]:
+        """(known, opened) of a ``Knowledge`` tuple."""
+        known = opened = 0
+        for f, v in enumerate(k):
+            if v is not None:
+                known |= self.atoms[f]
+                opened |= self._values(f, (v,))
+        return known, opened
+
+    def knowledge(self, known: int, opened: int) -> tuple:
+        """The ``Knowledge`` tuple of two masks."""
+        return tuple(None if not known & self.atoms[f] else self._value(f, opened)
+                     for f in range(len(self.world.facts)))
+
+    def _value(self, f: int, opened: int) -> int:
+        atoms = (opened & self.atoms[f]) >> self.base[f]
+        if self.world.facts[f].kind == "door":
+            return OPEN if atoms else CLOSED
+        return (atoms & -atoms).bit_length() - 1     # the lowest (a known pattern has one)
+
+    def completion(self, known: int, opened: int) -> tuple:
+        """A world compatible with K whose best response is B(K): K's values, every door K
+        does not know open (T_opt(K)), every pattern K does not know at the lowest value B's
+        play leaves possible."""
+        closed = known & ~opened
+        self.best(closed)
+        possible = self._worlds.get(closed, self.all_atoms & ~closed)
+        return tuple(self._value(f, opened if known & self.atoms[f] else possible)
+                     for f in range(len(self.world.facts)))
 
     def _cooperative(self, closed: int) -> float:
         """The cheapest play in T_opt(K) from the start that only takes winning moves: a move
@@ -252,8 +368,8 @@ class Distances:
             x, q = divmod(s, nq)
             if q in self.accepting:
                 return d
-            for t, w, door in self.out[x]:
-                if door >= 0 and not (opened >> door) & 1:
+            for t, w, gate in self.out[x]:
+                if gate and not opened & gate:
                     continue
                 u = t * nq + self.step[q][t]
                 if self.plain[u] < INF or self.pessimistic(opened, u) < INF:

@@ -4,18 +4,17 @@ One pass over the strategy's own reachable vertices, each once (not once per pla
 budget: regret
 R(v) = w + max R(outcomes), terminal -B(K); worst and best cost likewise with max and min. The
 witness follows, from the start, an outcome that keeps R, and completes the knowledge it ends
-with to T_opt (every door it did not see open: Fact 3 keeps B there).
+with to a world where B stays (``Distances.completion``: for doors T_opt, Fact 3).
 """
 
 from __future__ import annotations
 
 from typing import Callable, Optional
 
-from ..model import OPEN, CLOSED
 from ..reason import ending
 from ..result import Evaluation, Witness
 from .bounds import Distances
-from .game import Key, outcomes
+from .game import Key
 
 
 def evaluate(dist: Distances, choose: Callable[[Key], int], roots: list[Key],
@@ -40,17 +39,18 @@ def evaluate(dist: Distances, choose: Callable[[Key], int], roots: list[Key],
                     stack.pop()
                     continue
                 t = choose(v)
-                edge = next(((w, door) for u, w, door in dist.out[x] if u == t
-                             and (door < 0 or (opened >> door) & 1)), None)
-                if edge is None:
+                cost = next((w for u, w, gate in dist.out[x] if u == t
+                             and (not gate or opened & gate)), None)
+                if cost is None:
                     if t < 0:
                         return _failure(dist, v, looped=False)
                     return _failure(dist, v, passing=world.region_names[t])
-                outs = outcomes(dist.seen[t] & ~known, known, opened, t * nq + dist.step[q][t])
+                outs = dist.outcomes(dist.seen[t] & ~known, known, opened,
+                                     t * nq + dist.step[q][t])
                 for u in outs:
                     if u in children:
                         return _failure(dist, u, looped=True)
-                children[v] = (edge[0], outs)
+                children[v] = (cost, outs)
                 if len(children) + len(value) > budget:
                     return None
                 stack.extend(u for u in outs if u not in value)
@@ -75,11 +75,11 @@ def _witness(dist: Distances, value: dict, v: Key) -> Witness:
 
 
 def witness_of(dist: Distances, keys: list[Key], cost: int) -> Witness:
-    """The witness of a play (its vertices and cost) in T_opt of the knowledge it ends with."""
+    """The witness of a play (its vertices and cost) in a world compatible with the knowledge
+    it ends with where B stays."""
     world = dist.world
     _, known, opened = keys[-1]
-    env = tuple(OPEN if (opened >> f) & 1 or not (known >> f) & 1 else CLOSED
-                for f in range(len(world.facts)))
+    env = dist.completion(known, opened)
     path = tuple(world.region_names[v[0] // dist.nq] for v in keys)
     return Witness.of(world, env, path, cost, int(dist.best(known & ~opened)))
 
@@ -89,22 +89,13 @@ def _failure(dist: Distances, v: Key, looped: bool = False,
     """Where the strategy leaves the robot (``reason.ending``), or the passage it names that
     is not there."""
     world = dist.world
-    region, k = world.region_names[v[0] // dist.nq], knowledge(v, len(world.facts))
+    region, k = world.region_names[v[0] // dist.nq], dist.knowledge(v[1], v[2])
     text = ending(world, region, k, looped) if passing is None else (
         f"the strategy moves from {region} to {passing}, which is not passable")
     return Evaluation(False, None, None, None, None, text)
 
 
-def knowledge(v: Key, facts: int) -> tuple:
-    """The ``Knowledge`` tuple of a key."""
-    _, known, opened = v
-    return tuple(None if not (known >> f) & 1 else OPEN if (opened >> f) & 1 else CLOSED
-                 for f in range(facts))
-
-
 def key_of(dist: Distances, v) -> Key:
     """The key of a vertex (region name, stage, Knowledge)."""
     x, q, k = v
-    known = sum(1 << f for f, val in enumerate(k) if val is not None)
-    opened = sum(1 << f for f, val in enumerate(k) if val == OPEN)
-    return dist.world.region_index[x] * dist.nq + q, known, opened
+    return (dist.world.region_index[x] * dist.nq + q, *dist.masks(k))

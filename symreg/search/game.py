@@ -41,7 +41,7 @@ class Game:
         self.move: dict[Key, int] = {}     # the move proving ``hi``, where it beats the plan
         self.path: dict[Key, float] = {}   # the vertices being tested, with their thresholds
         self.probed: set[Key] = set()
-        self.probe = not self.cost_game and not dist.binding
+        self.probe = not self.cost_game and dist.monotone and not dist.binding
         self.checkpoint, self.budget = checkpoint, budget
         self.tests = 0
 
@@ -51,10 +51,10 @@ class Game:
         d = self.dist
         s, known, opened = key
         x, q = divmod(s, d.nq)
-        for t, w, door in d.out[x]:
-            if door < 0 or (opened >> door) & 1:
-                yield w, t, outcomes(d.seen[t] & ~known, known, opened,
-                                     t * d.nq + d.step[q][t])
+        for t, w, gate in d.out[x]:
+            if not gate or opened & gate:
+                yield w, t, d.outcomes(d.seen[t] & ~known, known, opened,
+                                       t * d.nq + d.step[q][t])
 
     def bounds(self, key: Key) -> tuple[float, float]:
         """The proven interval, first [L, U]."""
@@ -65,15 +65,17 @@ class Game:
         d_opt, and it ends knowing less than T_opt(K), so with B(K_end) <= B(K). Other
         completions tighten it for the vertices a test expands (``_closing``); for every
         vertex ranked they cost more distances than they save (8x8 city, 49 doors: 45 s
-        against 33 s). In the cost game L = U: the world that closes every unknown door
-        costs d_pess."""
+        against 33 s). In the cost game of a door world L = U: the world that closes every
+        unknown door costs d_pess; with patterns its L is d_opt."""
         lo = self.lo.get(key)
         if lo is None:
-            if self.cost_game:
+            s, known, opened = key
+            closed = known & ~opened
+            if self.cost_game and self.dist.monotone:
                 lo = self.upper(key)
+            elif self.cost_game:
+                lo = self.dist.optimistic(closed, s)
             else:
-                s, known, opened = key
-                closed = known & ~opened
                 lo = self.dist.optimistic(closed, s) - self.payoff(closed)
             self.lo[key] = lo
         return lo
@@ -101,7 +103,7 @@ class Game:
         each B is a search of its own (corridor rooms 16 / 24: 2.1 s against 1.6 s)."""
         s, known, opened = key
         d, closed = self.dist, known & ~opened
-        doors = d.path_doors(d.all_doors & ~closed, s) & ~known
+        doors = d.path_gates(d.all_atoms & ~closed, s) & ~known
         return d.optimistic(closed | doors, s) - self.payoff(closed | doors) if doors else -INF
 
     # ----- the search --------------------------------------------------------------------
@@ -196,19 +198,4 @@ class Game:
 
 def initial(dist: Distances) -> list[Key]:
     """The start's vertices, after what standing there reveals."""
-    return outcomes(dist.seen[dist.x0], 0, 0, dist.start)
-
-
-def outcomes(new: int, known: int, opened: int, s: int) -> list[Key]:
-    """Every way of revealing the doors ``new``, in ``World.reveal``'s order (the lowest door
-    varies slowest, closed before open)."""
-    doors = [f for f in range(new.bit_length()) if (new >> f) & 1]
-    known |= new
-    result = []
-    for n in range(1 << len(doors)):
-        sub = 0
-        for j, f in enumerate(doors):
-            if (n >> (len(doors) - 1 - j)) & 1:
-                sub |= 1 << f
-        result.append((s, known, opened | sub))
-    return result
+    return dist.outcomes(dist.seen[dist.x0], 0, 0, dist.start)

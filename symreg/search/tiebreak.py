@@ -7,7 +7,8 @@ null-window test per outcome (V(u) <= V(v) - w), and the tie-break's score by a 
 recursion over attaining moves only:
 
 - worst case: W(v) = min over attaining moves of w + max W(outcomes); no strategy's worst case
-  is below d_pess (the world closing every unknown door), which prunes moves;
+  is below d_pess in a door world (the world closing every unknown door), nor below d_opt,
+  which prunes moves;
 - best case: C(v) = min over attaining moves of w + min C(outcomes), pruned by d_opt.
 
 Remaining ties go to the smallest region index, as in the other engines. With every edge cost
@@ -56,7 +57,7 @@ class TieBreak:
     def _bound(self, key: Key) -> float:
         """No strategy's score from ``key`` is below this."""
         s, known, opened = key
-        if self.worst:
+        if self.worst and self.dist.monotone:
             return self.dist.pessimistic(opened, s)
         return self.dist.optimistic(known & ~opened, s)
 
