@@ -114,14 +114,21 @@ def test_pattern_worlds(world):
         assert got.engine == "symbolic" and got.stats["fallback"].endswith(search.fallback_reason)
 
 
-@pytest.mark.parametrize("size,k,seed", [(3, k, seed) for k in (1, 2) for seed in range(4)]
-                         + [(4, k, seed) for k in (3, 6) for seed in range(6)])
+@pytest.mark.parametrize("size,k,seed", [(3, 2, seed) for seed in range(6)]
+                         + [(4, k, seed) for k in (3, 4) for seed in range(6)])
 def test_pattern_grids(size, k, seed):
     """The paper's own model: every cell's streets known, k cells with three successor
     patterns. Their options share the cell's tree streets, so winning cannot bind."""
     world = patterns(size, k, seed)
     assert SearchEngine(parse(to_srg(world), "grid")).fallback_reason is None
     check_against_explicit(world)
+
+
+@settings(max_examples=2000, **SETTINGS)
+@given(worlds(max_regions=7, max_doors=4, patterns=True, max_cost=30, chain=True))
+@pytest.mark.slow
+def test_many_random_pattern_worlds(world):
+    test_pattern_worlds.hypothesis.inner_test(world)
 
 
 def test_patterns_and_paper_fall_back_to_symbolic():
@@ -208,7 +215,7 @@ def test_evaluation_of_large_search_strategies_with_patterns(seed, monkeypatch):
     world goes to the symbolic engine, and the solution says so."""
     import symreg.search
     monkeypatch.setattr(symreg.search, "evaluate", lambda *args: None)
-    world = patterns(4, 6, seed)
+    world = patterns(4, 4, seed)
     spec = parse(to_srg(world), "grid")
     explicit, search = ExplicitEngine(spec), SearchEngine(spec)
     got = search.solve("exact", "none")

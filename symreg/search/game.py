@@ -41,7 +41,7 @@ class Game:
         self.move: dict[Key, int] = {}     # the move proving ``hi``, where it beats the plan
         self.path: dict[Key, float] = {}   # the vertices being tested, with their thresholds
         self.probed: set[Key] = set()
-        self.probe = not self.cost_game and dist.monotone and not dist.binding
+        self.probe = not self.cost_game and not dist.binding
         self.checkpoint, self.budget = checkpoint, budget
         self.tests = 0
 
@@ -96,15 +96,17 @@ class Game:
         return hi
 
     def _closing(self, key: Key) -> float:
-        """L again, before a vertex is expanded, in the completion that closes every unknown
-        door of its optimistic path (any completion T gives d_T - B(T)): a quarter to a
-        third fewer tests on dense cities (8x8, 49 doors: 149 k against 198 k; 9x9 with 64,
-        seed 3: 228 s against 288 s). Not where B needs the winning-move restriction: there
-        each B is a search of its own (corridor rooms 16 / 24: 2.1 s against 1.6 s)."""
+        """L again, before a vertex is expanded, in the refinement K' of K that shuts the
+        unknown gates of its optimistic path (``Distances.blocking``): any K' gives
+        d_opt(K') - B(K'), as the environment may play a completion of K' attaining B(K').
+        A quarter to a third fewer tests on dense cities (8x8, 49 doors: 149 k against 198 k;
+        9x9 with 64, seed 3: 228 s against 288 s). Not where B needs the winning-move
+        restriction: there each B is a search of its own (corridor rooms 16 / 24: 2.1 s
+        against 1.6 s)."""
         s, known, opened = key
         d, closed = self.dist, known & ~opened
-        doors = d.path_gates(d.all_atoms & ~closed, s) & ~known
-        return d.optimistic(closed | doors, s) - self.payoff(closed | doors) if doors else -INF
+        shut = d.blocking(known, closed, s)
+        return d.optimistic(closed | shut, s) - self.payoff(closed | shut) if shut else -INF
 
     # ----- the search --------------------------------------------------------------------
     def value(self, roots: list[Key], progress=None) -> float:
