@@ -48,9 +48,9 @@ def dense(world: World) -> bool:
     """Where the search is the engine to run to the end: every door is two-way (a one-way door
     into a room that may trap the robot makes B a search of its own: corridor rooms with one-way
     doors take the layers 37 s, the search over 120 s) and at least one passage in ten is
-    gated by a hidden fact, or the map is small. ``--engine auto`` runs the search there; on other door worlds it
-    first tries the search within ``FIRST_TRY`` tests, then the symbolic layers, which do not
-    mind facts that do not matter (BENCHMARKS.md: 32x32 cities with 120 doors, 6 % of their
+    gated by a hidden fact, or the map is small. ``--engine auto`` runs the search there;
+    elsewhere it first tries the search within ``FIRST_TRY`` tests, then the symbolic layers,
+    which do not mind facts that do not matter (BENCHMARKS.md: 32x32 cities with 120 doors, 6 % of their
     streets, take the search 0.05 s or 12 s by seed, the layers 3.5-4 s)."""
     doors = {(e.source, e.target, e.door) for e in world.edges if e.door is not None}
     if any((t, s, d) not in doors for s, t, d in doors):

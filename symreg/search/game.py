@@ -61,9 +61,9 @@ class Game:
         return self.lower(key), self.upper(key)
 
     def lower(self, key: Key) -> float:
-        """The proven lower bound, first L = d_opt - B(K): in T_opt(K) no play costs less than
-        d_opt, and it ends knowing less than T_opt(K), so with B(K_end) <= B(K). Other
-        completions tighten it for the vertices a test expands (``_closing``); for every
+        """The proven lower bound, first L = d_opt - B(K): in a completion of K attaining B(K)
+        (for doors T_opt(K)) no play costs less than d_opt, and it ends with B(K_end) = B(K).
+        Refinements of K tighten it for the vertices a test expands (``_closing``); for every
         vertex ranked they cost more distances than they save (8x8 city, 49 doors: 45 s
         against 33 s). In the cost game of a door world L = U: the world that closes every
         unknown door costs d_pess; with patterns its L is d_opt."""
