@@ -25,6 +25,7 @@ from __future__ import annotations
 import heapq
 from array import array
 from functools import lru_cache
+from typing import Optional
 
 from ..automaton import TaskAutomaton
 from ..model import CLOSED, OPEN, World
@@ -306,30 +307,60 @@ class Distances:
         else:
             self._worlds[closed] = possible
             return self.optimistic(closed, self.start)
-        heap = [(self.optimistic(closed, self.start), 0, self.start, usable)]
+
+        def narrow(possible: int, t: int, gate: int, u: int) -> Optional[int]:
+            if not gate:
+                return possible
+            return possible & ~(owner[gate.bit_length() - 1] & ~gate) if possible & gate else None
+
+        d, possible = self._cheapest_play(closed, usable, narrow)
+        self._worlds[closed] = possible or 0
+        return d
+
+    def _cooperative(self, closed: int) -> float:
+        """The cheapest play in T_opt(K) from the start that only takes winning moves: a move
+        wins iff the target's sure-edge distance is finite when every newly seen door is
+        closed (the environment's worst answer). Only the doors seen open matter (for moves
+        and for winning), so they are the state's knowledge; an A* with d_opt(K), the same
+        play without the restriction, as its consistent heuristic."""
+        seen, plain = self.seen, self.plain
+        opened0 = seen[self.x0] & ~closed
+        if self.pessimistic(opened0, self.start) == INF:
+            return INF
+
+        def move(opened: int, t: int, gate: int, u: int) -> Optional[int]:
+            if gate and not opened & gate:
+                return None
+            if plain[u] < INF or self.pessimistic(opened, u) < INF:
+                return opened | (seen[t] & ~closed)
+            return None
+
+        return self._cheapest_play(closed, opened0, move)[0]
+
+    def _cheapest_play(self, closed: int, first: int, move) -> tuple[float, Optional[int]]:
+        """(cost, state at the end) of the cheapest play from the start to acceptance over
+        (product state, a mask of state), an A* with d_opt(K) as its consistent heuristic;
+        ``move(mask, target, gate, u)`` is the mask after a move, None where it may not be
+        taken."""
+        nq = self.nq
+        heap = [(self.optimistic(closed, self.start), 0, self.start, first)]
         settled = set()
         while heap:
-            _, d, s, possible = heapq.heappop(heap)
-            if (s, possible) in settled:
+            _, d, s, mask = heapq.heappop(heap)
+            if (s, mask) in settled:
                 continue
-            settled.add((s, possible))
+            settled.add((s, mask))
             x, q = divmod(s, nq)
             if q in self.accepting:
-                self._worlds[closed] = possible
-                return d
+                return d, mask
             for t, w, gate in self.out[x]:
-                if gate:
-                    if not possible & gate:
-                        continue
-                    narrowed = possible & ~(owner[gate.bit_length() - 1] & ~gate)
-                else:
-                    narrowed = possible
                 u = t * nq + self.step[q][t]
-                h = self.optimistic(closed, u)
-                if h < INF:
-                    heapq.heappush(heap, (d + w + h, d + w, u, narrowed))
-        self._worlds[closed] = 0
-        return INF
+                after = move(mask, t, gate, u)
+                if after is not None:
+                    h = self.optimistic(closed, u)
+                    if h < INF:
+                        heapq.heappush(heap, (d + w + h, d + w, u, after))
+        return INF, None
 
     # ----- knowledge ---------------------------------------------------------------------
     def outcomes(self, new: int, known: int, opened: int, s: int) -> list[tuple[int, int, int]]:
@@ -372,32 +403,3 @@ class Distances:
         possible = self._worlds.get(closed, self.all_atoms & ~closed)
         return tuple(self._value(f, opened if known & self.atoms[f] else possible)
                      for f in range(len(self.world.facts)))
-
-    def _cooperative(self, closed: int) -> float:
-        """The cheapest play in T_opt(K) from the start that only takes winning moves: a move
-        wins iff the target's sure-edge distance is finite when every newly seen door is
-        closed (the environment's worst answer). Only the doors seen open matter (for moves
-        and for winning), so they are the state's knowledge; an A* with d_opt(K), the same
-        play without the restriction, as its consistent heuristic."""
-        nq, seen = self.nq, self.seen
-        opened0 = seen[self.x0] & ~closed
-        if self.pessimistic(opened0, self.start) == INF:
-            return INF
-        heap = [(self.optimistic(closed, self.start), 0, self.start, opened0)]
-        settled = set()
-        while heap:
-            _, d, s, opened = heapq.heappop(heap)
-            if (s, opened) in settled:
-                continue
-            settled.add((s, opened))
-            x, q = divmod(s, nq)
-            if q in self.accepting:
-                return d
-            for t, w, gate in self.out[x]:
-                if gate and not opened & gate:
-                    continue
-                u = t * nq + self.step[q][t]
-                if self.plain[u] < INF or self.pessimistic(opened, u) < INF:
-                    heapq.heappush(heap, (d + w + self.optimistic(closed, u), d + w, u,
-                                          opened | (seen[t] & ~closed)))
-        return INF
