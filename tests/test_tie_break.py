@@ -273,6 +273,22 @@ def test_edited_tie_break_is_refused(tmp_path):
         read(out)
 
 
+def check_search_tie_break(spec, search, same_witness: bool) -> None:
+    """The search's tie-broken strategy is the explicit engine's on every vertex it visits."""
+    explicit = ExplicitEngine(spec)
+    for method in TIED:
+        for tie_break in ("worst-case", "best-case"):
+            ref, got = explicit.solve(method, tie_break), search.solve(method, tie_break)
+            assert got.engine == "search" and got.tie_break == tie_break, got.stats
+            assert outcome(got) == outcome(ref), (method, tie_break, to_srg(spec.world))
+            if ref.strategy is None:
+                continue
+            if same_witness:
+                assert got.evaluation.witness == ref.evaluation.witness, (method, tie_break)
+            for v in reached(explicit, ref.strategy.choose):
+                assert got.strategy.choose(v) == ref.strategy.choose(v), (method, tie_break, v)
+
+
 @settings(max_examples=100, deadline=None, derandomize=True,
           suppress_health_check=list(HealthCheck))
 @given(worlds(max_regions=6, max_doors=4, patterns=False, max_cost=30, max_environments=0,
@@ -283,17 +299,7 @@ def test_search_tie_break_on_door_worlds_with_metric_costs(world):
     the same witness, and the tie-broken strategy moves as the explicit one does."""
     assume(all(e.cost > 0 for e in world.edges))
     spec = parse(to_srg(world), "doors.srg")
-    explicit, search = ExplicitEngine(spec), SearchEngine(spec)
-    for method in TIED:
-        for tie_break in ("worst-case", "best-case"):
-            ref, got = explicit.solve(method, tie_break), search.solve(method, tie_break)
-            assert got.engine == "search" and got.tie_break == tie_break, got.stats
-            assert outcome(got) == outcome(ref), (method, tie_break, to_srg(world))
-            if ref.strategy is None:
-                continue
-            assert got.evaluation.witness == ref.evaluation.witness, (method, tie_break)
-            for v in reached(explicit, ref.strategy.choose):
-                assert got.strategy.choose(v) == ref.strategy.choose(v), (method, tie_break, v)
+    check_search_tie_break(spec, SearchEngine(spec), same_witness=True)
 
 
 @settings(max_examples=100, deadline=None, derandomize=True,
@@ -308,13 +314,4 @@ def test_search_tie_break_on_pattern_worlds(world):
     spec = parse(to_srg(world), "patterns.srg")
     search = SearchEngine(spec)
     assume(search.fallback_reason is None and any(f.kind == "pattern" for f in world.facts))
-    explicit = ExplicitEngine(spec)
-    for method in TIED:
-        for tie_break in ("worst-case", "best-case"):
-            ref, got = explicit.solve(method, tie_break), search.solve(method, tie_break)
-            assert got.engine == "search" and got.tie_break == tie_break, got.stats
-            assert outcome(got) == outcome(ref), (method, tie_break, to_srg(world))
-            if ref.strategy is None:
-                continue
-            for v in reached(explicit, ref.strategy.choose):
-                assert got.strategy.choose(v) == ref.strategy.choose(v), (method, tie_break, v)
+    check_search_tie_break(spec, search, same_witness=False)
