@@ -33,11 +33,8 @@ def make_engine(spec: Spec, engine: str = "auto", backend: str = "cudd",
     size for the search engine); ``backend`` and ``reorder`` concern BDDs only."""
     if engine == "auto":
         from .search import FIRST_TRY, SearchEngine, dense
-        search = SearchEngine(spec, backend=backend, progress=progress, max_memory=max_memory,
-                              budget=None if dense(spec.world) else FIRST_TRY)
-        if search.fallback_reason is None:
-            return search
-        engine = "symbolic"
+        return SearchEngine(spec, backend=backend, progress=progress, max_memory=max_memory,
+                            budget=None if dense(spec.world) else FIRST_TRY)
     if engine == "explicit":
         from .explicit import ExplicitEngine
         return ExplicitEngine(spec)

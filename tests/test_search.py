@@ -19,10 +19,10 @@ from hypothesis import HealthCheck, given, settings
 from symreg.engine import Engine, Strategy
 from symreg.explicit import ExplicitEngine
 from symreg.explicit.evaluate import evaluate
-from symreg.generate import patterns
+from symreg.generate import city, patterns
 from symreg.parser import parse
 from symreg.printer import to_srg
-from symreg.search import SearchEngine
+from symreg.search import FIRST_TRY, SearchEngine
 from symreg.solve import make_engine
 from worlds import BINDING, shortcut_world, worlds
 
@@ -102,16 +102,10 @@ def test_many_random_worlds(world):
 @settings(max_examples=200, **SETTINGS)
 @given(worlds(max_regions=6, max_doors=3, patterns=True, max_cost=8, chain=True))
 def test_pattern_worlds(world):
-    """Where the winning-move restriction cannot bind the search solves pattern worlds itself
-    (B over the completions of K, one path in one world); elsewhere it says it falls back."""
-    spec = parse(to_srg(world), "<random>")
-    search = SearchEngine(spec)
-    if search.fallback_reason is None:
-        check_against_explicit(world)
-    else:
-        assert "patterns" in search.fallback_reason
-        got = search.solve("exact", "none")
-        assert got.engine == "symbolic" and got.stats["fallback"].endswith(search.fallback_reason)
+    """Successor patterns, with doors or without: where winning cannot bind B is a path in one
+    completion of K; where it may, W comes from the symbolic attractor and B is a cooperative
+    play through moves whose every answer stays in W."""
+    check_against_explicit(world)
 
 
 @pytest.mark.parametrize("size,k,seed", [(3, 2, seed) for seed in range(6)]
@@ -120,7 +114,8 @@ def test_pattern_grids(size, k, seed):
     """The paper's own model: every cell's streets known, k cells with three successor
     patterns. Their options share the cell's tree streets, so winning cannot bind."""
     world = patterns(size, k, seed)
-    assert SearchEngine(parse(to_srg(world), "grid")).fallback_reason is None
+    got = SearchEngine(parse(to_srg(world), "grid")).solve("exact", "none")
+    assert got.stats["b_method"] == "completion-paths"
     check_against_explicit(world)
 
 
@@ -128,18 +123,18 @@ def test_pattern_grids(size, k, seed):
 @given(worlds(max_regions=7, max_doors=4, patterns=True, max_cost=30, chain=True))
 @pytest.mark.slow
 def test_many_random_pattern_worlds(world):
-    test_pattern_worlds.hypothesis.inner_test(world)
+    check_against_explicit(world)
 
 
-def test_patterns_and_paper_fall_back_to_symbolic():
-    """A pattern without a passage common to its options: entering s may bind (the robot
-    must know s's pattern to move on), so the search hands the world over."""
+def test_binding_patterns_and_paper():
+    """A pattern without a passage common to its options: the robot wins only by looking at
+    s first, so d_pess is infinite where it wins; the search asks the symbolic W. Algorithm 1
+    goes to the symbolic engine."""
     pattern = parse('region s\nregion a : goal\nregion b\nstart s\nedge s -> a cost 1\n'
                     'edge s -> b cost 1\nedge b -> a cost 1\nsuccessors s : {a} | {b}\n'
                     'task "F goal"\n', "p")
-    engine = SearchEngine(pattern)
-    got = engine.solve("exact")
-    assert got.engine == "symbolic" and "patterns" in got.stats["fallback"]
+    got = SearchEngine(pattern).solve("exact")
+    assert got.engine == "search" and got.stats["b_method"] == "winning-paths"
     assert got.evaluation.regret == ExplicitEngine(pattern).solve("exact").evaluation.regret
     door = parse(BINDING["two_rooms"], "two_rooms")
     paper = SearchEngine(door).solve("paper")
@@ -147,17 +142,13 @@ def test_patterns_and_paper_fall_back_to_symbolic():
     assert paper.claimed_regret == ExplicitEngine(door).solve("paper").claimed_regret
 
 
-def test_auto_picks_search_unless_patterns_may_bind():
-    door = parse(BINDING["trap"], "trap")
-    free = parse('region s\nregion a : goal\nregion b\nstart s\nedge s -> a cost 1\n'
-                 'edge s -> b cost 1\nedge b -> a cost 1\nsuccessors s : {a} | {a, b}\n'
-                 'task "F goal"\n', "p")
-    bound = parse('region s\nregion a : goal\nregion b\nstart s\nedge s -> a cost 1\n'
-                  'edge s -> b cost 1\nedge b -> a cost 1\nsuccessors s : {a} | {b}\n'
-                  'task "F goal"\n', "p")
-    assert make_engine(door).name == "search"
-    assert make_engine(free).name == "search"
-    assert make_engine(bound).name == "symbolic"
+def test_auto_runs_the_search_within_a_first_try_where_facts_are_sparse():
+    small = parse(to_srg(patterns(4, 3, 0)), "grid")
+    assert make_engine(small).name == "search" and make_engine(small).budget is None
+    one_way = parse(BINDING["trap"], "trap")   # a one-way door: B is a search of its own
+    assert make_engine(one_way).budget == FIRST_TRY
+    sparse = city(12, 2, 0)
+    assert make_engine(parse(to_srg(sparse), "city")).budget == FIRST_TRY
 
 
 @pytest.mark.parametrize("engine", ["explicit", "symbolic", "search"])
@@ -183,7 +174,7 @@ def test_evaluation_of_large_search_strategies(seed, way, monkeypatch):
     world = shortcut_world(random.Random(seed), max_regions=6, max_doors=4)
     spec = parse(to_srg(world), "<random>")
     explicit, search = ExplicitEngine(spec), SearchEngine(spec)
-    if not explicit.winnable or search.dist is None:
+    if not explicit.winnable:
         return
     for method in ("exact", "worst-case"):
         got, ref = search.solve(method, "none"), explicit.solve(method)

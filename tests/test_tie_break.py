@@ -307,11 +307,11 @@ def test_search_tie_break_on_door_worlds_with_metric_costs(world):
 @given(worlds(max_regions=6, max_doors=3, patterns=True, max_cost=30, max_environments=0,
               chain=True))
 def test_search_tie_break_on_pattern_worlds(world):
-    """With successor patterns too, where winning cannot bind: the explicit engine's strategy
+    """With successor patterns too (winning binding or not): the explicit engine's strategy
     on every vertex it visits, so the same values. (The witness may complete patterns it did
     not see otherwise; test_search checks that it is a play attaining the regret.)"""
     assume(all(e.cost > 0 for e in world.edges))
     spec = parse(to_srg(world), "patterns.srg")
     search = SearchEngine(spec)
-    assume(search.fallback_reason is None and any(f.kind == "pattern" for f in world.facts))
+    assume(any(f.kind == "pattern" for f in world.facts))
     check_search_tie_break(spec, search, same_witness=False)

@@ -37,6 +37,7 @@ from .bounded import bounded_evaluation
 from .evaluate import evaluate, key_of
 from .game import Game, Key, OverBudget, initial
 from .tiebreak import TieBreak
+from .winning import WinningRegion
 
 
 EVALUATION_BUDGET = 50_000_000
@@ -91,17 +92,16 @@ class SearchEngine:
         self.backend, self.progress, self.max_memory = backend, progress, max_memory
         self._fallback = None
         with progress.phase("bounds"):
-            self.dist = Distances(self.world, self.dfa)
-            self.fallback_reason = None
-            if self.dist.binding and not self.dist.monotone:
-                self.fallback_reason = ("successor patterns where the winning-move restriction "
-                                        "may bind (the search handles those in door worlds)")
-                self.dist = None
+            self.dist = dist = Distances(self.world, self.dfa)
+            self.roots = initial(dist)
+            if dist.binding and not dist.monotone:
+                dist.region = WinningRegion(self.world, self.dfa, dist.knowledge, backend,
+                                            max_memory)
+                self._winnable = all(v in dist.region for v in self.roots)
             else:
-                self.roots = initial(self.dist)
-                self._winnable = all(self.dist.pessimistic(opened, s) < INF  # cannot bind
+                self._winnable = all(dist.pessimistic(opened, s) < INF    # monotone winning
                                      for s, _, opened in self.roots)
-        self.phases = {} if self.dist is None else {"bounds": time.perf_counter() - t0}
+        self.phases = {"bounds": time.perf_counter() - t0}
 
     def _symbolic(self):
         if self._fallback is None:
@@ -122,14 +122,13 @@ class SearchEngine:
 
     @property
     def winnable(self) -> bool:
-        return self._symbolic().winnable if self.dist is None else self._winnable
+        return self._winnable
 
     # ----- methods ---------------------------------------------------------------------------
     def solve(self, method: Method, tie_break: Optional[str] = None) -> Solution:
         tie_break = check_tie_break(check_method(method), tie_break)
-        if self.dist is None or method == "paper":
-            return self._delegate(method, self.fallback_reason
-                                  or "Algorithm 1 iterates over every value layer",
+        if method == "paper":
+            return self._delegate(method, "Algorithm 1 iterates over every value layer",
                                   tie_break=tie_break)
         if tie_break not in (None, "none") and any(e.cost == 0 for e in self.world.edges):
             return self._delegate(method, "the tie-break's recursion needs every edge cost "
@@ -299,12 +298,10 @@ class SearchEngine:
             return SymbolicStrategy(enc, table | (plan & ~bdd.exist(list(enc.layout.xp), table)))
 
     def _stats(self, extra: dict) -> dict:
-        stats = {"b_method": None if self.dist is None else
-                 "winning-paths" if self.dist.binding else "fact3" if self.dist.monotone
-                 else "completion-paths",
-                 "bdd_nodes": None, "backend": None}
-        if self.dist is not None:
-            extra["path_searches"] = self.dist.searches
+        dist = self.dist
+        stats = {"b_method": "winning-paths" if dist.binding else "fact3" if dist.monotone
+                 else "completion-paths", "bdd_nodes": None, "backend": None,
+                 "path_searches": dist.searches}
         stats.update(extra)
         stats.pop("value", None)
         if "phases" in stats:
@@ -317,8 +314,6 @@ class SearchEngine:
         return Run(name, path, reached, cost, self.best_response_cost(actual))
 
     def best_response_cost(self, actual: tuple[int, ...]) -> Optional[int]:
-        if self.dist is None:
-            return self._symbolic().best_response_cost(actual)
         if not self._winnable:
             return None
         known, opened = self.dist.masks(actual)

@@ -25,7 +25,6 @@ from __future__ import annotations
 import heapq
 from array import array
 from functools import lru_cache
-from typing import Optional
 
 from ..automaton import TaskAutomaton
 from ..model import CLOSED, OPEN, World
@@ -99,6 +98,7 @@ class Distances:
         self.heuristic, self.plain = everything, plain
         self.binding = any(d < INF and plain[s] == INF for s, d in enumerate(everything))
         self._worlds: dict[int, int] = {}  # closed -> the atoms B's play left possible
+        self.region = None  # W (``winning.py``), where patterns may bind
 
     def _values(self, f: int, values) -> int:
         """The atoms of fact f's ``values`` (a door's closed value has none)."""
@@ -276,7 +276,7 @@ class Distances:
     def _best(self, closed: int) -> float:
         """B(K) for every K whose atoms known false are ``closed``."""
         if self.binding:
-            return self._cooperative(closed)    # door worlds only (``SearchEngine``)
+            return self._cooperative(closed) if self.monotone else self._winning_play(closed)
         if self.monotone:
             return self.optimistic(closed, self.start)     # T_opt(K), Fact 3
         return self._consistent(closed)
@@ -308,12 +308,12 @@ class Distances:
             self._worlds[closed] = possible
             return self.optimistic(closed, self.start)
 
-        def narrow(possible: int, t: int, gate: int, u: int) -> Optional[int]:
+        def narrow(possible: int, t: int, gate: int, u: int) -> tuple:
             if not gate:
-                return possible
-            return possible & ~(owner[gate.bit_length() - 1] & ~gate) if possible & gate else None
+                return possible,
+            return (possible & ~(owner[gate.bit_length() - 1] & ~gate),) if possible & gate else ()
 
-        d, possible = self._cheapest_play(closed, usable, narrow)
+        d, possible = self._cheapest_play(closed, [(self.start, usable)], narrow)
         self._worlds[closed] = possible or 0
         return d
 
@@ -328,22 +328,46 @@ class Distances:
         if self.pessimistic(opened0, self.start) == INF:
             return INF
 
-        def move(opened: int, t: int, gate: int, u: int) -> Optional[int]:
+        def move(opened: int, t: int, gate: int, u: int) -> tuple:
             if gate and not opened & gate:
-                return None
+                return ()
             if plain[u] < INF or self.pessimistic(opened, u) < INF:
-                return opened | (seen[t] & ~closed)
-            return None
+                return opened | (seen[t] & ~closed),
+            return ()
 
-        return self._cheapest_play(closed, opened0, move)[0]
+        return self._cheapest_play(closed, [(self.start, opened0)], move)[0]
 
-    def _cheapest_play(self, closed: int, first: int, move) -> tuple[float, Optional[int]]:
-        """(cost, state at the end) of the cheapest play from the start to acceptance over
-        (product state, a mask of state), an A* with d_opt(K) as its consistent heuristic;
-        ``move(mask, target, gate, u)`` is the mask after a move, None where it may not be
-        taken."""
+    def _winning_play(self, closed: int) -> float:
+        """B(K) where patterns may bind: the cheapest play from the start through winning moves
+        (every answer at the target in W, asked of ``self.region``) to acceptance, the
+        environment answering as a completion of K may (for doors, closed answers may stand
+        for open ones: Fact 3's order). Over (state, (known, opened) of the play); the atoms
+        the play leaves possible complete the witness."""
+        region, allowed = self.region, self.all_atoms & ~closed
+
+        def move(play: tuple, t: int, gate: int, u: int) -> list:
+            known, opened = play
+            if gate and not opened & gate:
+                return []
+            answers = self.outcomes(self.seen[t] & ~known, known, opened, u)
+            if not all(v in region for v in answers):
+                return []
+            return [(k, o) for _, k, o in answers if not o & ~allowed]
+
+        firsts = [(s, (k, o)) for s, k, o in self.outcomes(self.seen[self.x0], 0, 0, self.start)
+                  if not o & ~allowed and (s, k, o) in region]
+        d, play = self._cheapest_play(closed, firsts, move)
+        self._worlds[closed] = 0 if play is None else allowed & ~(play[0] & ~play[1])
+        return d
+
+    def _cheapest_play(self, closed: int, firsts: list, move) -> tuple[float, object]:
+        """(cost, state at the end, or None) of the cheapest play to acceptance over (product
+        state, a state of the play) from ``firsts``, an A* with d_opt(K) as its consistent
+        heuristic; ``move(state, target region, gate, target u)`` gives the states after a
+        move (none where it may not be taken)."""
         nq = self.nq
-        heap = [(self.optimistic(closed, self.start), 0, self.start, first)]
+        heap = [(self.optimistic(closed, s), 0, s, first) for s, first in firsts]
+        heapq.heapify(heap)
         settled = set()
         while heap:
             _, d, s, mask = heapq.heappop(heap)
@@ -355,8 +379,7 @@ class Distances:
                 return d, mask
             for t, w, gate in self.out[x]:
                 u = t * nq + self.step[q][t]
-                after = move(mask, t, gate, u)
-                if after is not None:
+                for after in move(mask, t, gate, u):
                     h = self.optimistic(closed, u)
                     if h < INF:
                         heapq.heappush(heap, (d + w + h, d + w, u, after))

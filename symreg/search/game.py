@@ -87,9 +87,11 @@ class Game:
         hi = self.hi.get(key)
         if hi is None:
             s, known, opened = key
-            sure = self.dist.pessimistic(opened, s)
-            if sure == INF:             # outside the winning region
+            sure, region = self.dist.pessimistic(opened, s), self.dist.region
+            if sure == INF if region is None else key not in region:  # outside W
                 hi = self.lo[key] = INF
+            elif sure == INF:           # W, where the robot must look first: no plan yet
+                hi = INF
             else:
                 hi = sure - (0 if self.cost_game else self.payoff(known & ~opened))
             self.hi[key] = hi
