@@ -26,9 +26,9 @@ ENGINES = ("auto", "symbolic", "search", "explicit")
 def make_engine(spec: Spec, engine: str = "auto", backend: str = "cudd",
                 progress: Progress = SILENT, max_memory: Optional[int] = None,
                 reorder: bool = False) -> Engine:
-    """The engine for a spec. ``auto`` is the search engine where it applies (door worlds, and
-    pattern worlds where winning cannot bind; where hidden facts are few in a large map, a first
-    try within a budget: ``search.dense``) and the symbolic engine elsewhere.
+    """The engine for a spec. ``auto`` is the search engine (where hidden facts are few in a
+    large map, or a one-way door may trap the robot, as a first try within a budget, then the
+    symbolic engine: ``search.dense``).
     ``max_memory`` is in bytes (CUDD's limit for the symbolic engine, the process's resident
     size for the search engine); ``backend`` and ``reorder`` concern BDDs only."""
     if engine == "auto":

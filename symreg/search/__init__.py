@@ -1,16 +1,16 @@
 """The search engine: exact minimum regret by a bounded AND-OR search over knowledge states.
 
-For door worlds, where winning is monotone and B(K) is a single-world distance (Fact 3), and
-worlds with successor patterns where the winning-move restriction cannot bind, where B(K) is a
-shortest path in one completion of K. Its work follows the strategy it proves, not the number of
+For every world: in door worlds winning is monotone and B(K) a single-world distance (Fact 3);
+with successor patterns B(K) is a shortest path in one completion of K where the winning-move
+restriction cannot bind, and otherwise the winning region comes from the symbolic attractor
+(``winning.py``). Its work follows the strategy it proves, not the number of
 knowledge sets: per knowledge, fixed-world distances give a lower and an upper bound on the
 regret-to-go (``bounds.py``), null-window tests with memoised bounds close the gap
 (``game.py``), and the strategy is evaluated exactly (``evaluate.py``, ``bounded.py``).
 Methods ``exact`` and ``worst-case`` are solved so, their ties broken among the attaining moves
 where that is affordable (``tiebreak.py``); ``optimistic`` is the free-space planner's plan per
-knowledge; ``paper`` (Algorithm 1 needs every value layer), and
-pattern worlds where winning may bind, go to the symbolic engine, and the solution says so
-(``fallback``).
+knowledge; ``paper`` (Algorithm 1 needs every value layer) goes to the symbolic engine, and
+the solution says so (``fallback``).
 """
 
 from __future__ import annotations

@@ -11,11 +11,12 @@ per such set (whole product graph at once when small, else an A* per state). A p
 - ``optimistic(closed, s)``: over every passage some completion of K has (for doors, T_opt(K),
   where every door K does not know is open); it depends only on the atoms known false;
 - ``pessimistic(opened, s)``: over the passages every completion of K has; finite exactly on
-  the winning region where winning cannot bind (``binding``); ``plan`` gives its next region;
+  the winning region in door worlds and where winning cannot bind (``binding``), else on part
+  of it (``region`` is W then); ``plan`` gives its next region;
 - ``best(closed)``: B(K), the best response in hindsight: the least distance from the start in
   a completion of K where the winning-move restriction cannot bind (checked once for the world;
-  for doors this is T_opt(K), Fact 3), else, in door worlds, a cooperative search in T_opt(K)
-  through winning moves.
+  for doors this is T_opt(K), Fact 3), else a cooperative search through winning moves (in
+  door worlds in T_opt(K)).
 
 With them, for a vertex v = (x, q, K) of the regret game, d_opt - B(K) <= V(v) <= d_pess - B(K).
 """
