@@ -98,17 +98,25 @@ class Game:
         return hi
 
     def _closing(self, key: Key) -> float:
-        """L again, before a vertex is expanded, in the refinement K' of K that shuts the
-        unknown gates of its optimistic path (``Distances.blocking``): any K' gives
-        d_opt(K') - B(K'), as the environment may play a completion of K' attaining B(K').
-        A quarter to a third fewer tests on dense cities (8x8, 49 doors: 149 k against 198 k;
-        9x9 with 64, seed 3: 228 s against 288 s). Not where B needs the winning-move
-        restriction: there each B is a search of its own (corridor rooms 16 / 24: 2.1 s
-        against 1.6 s)."""
+        """L again, before a vertex is expanded, in refinements K' of K that shut the unknown
+        gates of the optimistic path (``Distances.blocking``), then those of the optimistic
+        path of K', until it has none; any K' gives d_opt(K') - B(K'), as the environment may
+        play a completion of K' attaining B(K'). The best of them. Shutting one path only
+        saved a quarter to a third of the tests on dense cities (8x8, 49 doors: 149 k against
+        198 k); shutting until none is left saves more where the regret is high (9x9 with 64
+        doors, seed 3, regret 29: 4 M tests and 228 s, 2.4 M after two paths, 174 k and 44 s
+        at the end) and costs up to a quarter more distances where it is not (8x8 seed 2:
+        4.5 s against 2.7 s). Not where B needs the winning-move restriction: there each B is
+        a search of its own (corridor rooms 16 / 24: 2.1 s against 1.6 s)."""
         s, known, opened = key
         d, closed = self.dist, known & ~opened
-        shut = d.blocking(known, closed, s)
-        return d.optimistic(closed | shut, s) - self.payoff(closed | shut) if shut else -INF
+        best, shut = -INF, 0
+        while True:
+            more = d.blocking(known | shut, closed | shut, s)
+            if not more:
+                return best
+            shut |= more
+            best = max(best, d.optimistic(closed | shut, s) - self.payoff(closed | shut))
 
     # ----- the search --------------------------------------------------------------------
     def value(self, roots: list[Key], progress=None) -> float:
