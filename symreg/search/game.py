@@ -88,7 +88,8 @@ class Game:
         if hi is None:
             s, known, opened = key
             sure, region = self.dist.pessimistic(opened, s), self.dist.region
-            if sure == INF if region is None else key not in region:  # outside W
+            won = sure < INF if region is None else key in region
+            if not won:                 # outside W
                 hi = self.lo[key] = INF
             elif sure == INF:           # W, where the robot must look first: no plan yet
                 hi = INF
@@ -100,14 +101,15 @@ class Game:
     def _closing(self, key: Key) -> float:
         """L again, before a vertex is expanded, in refinements K' of K that shut the unknown
         gates of the optimistic path (``Distances.blocking``), then those of the optimistic
-        path of K', until it has none; any K' gives d_opt(K') - B(K'), as the environment may
-        play a completion of K' attaining B(K'). The best of them. Shutting one path only
-        saved a quarter to a third of the tests on dense cities (8x8, 49 doors: 149 k against
-        198 k); shutting until none is left saves more where the regret is high (9x9 with 64
-        doors, seed 3, regret 29: 4 M tests and 228 s, 2.4 M after two paths, 174 k and 44 s
-        at the end) and costs up to a quarter more distances where it is not (8x8 seed 2:
-        4.5 s against 2.7 s). Not where B needs the winning-move restriction: there each B is
-        a search of its own (corridor rooms 16 / 24: 2.1 s against 1.6 s)."""
+        path of K', until it has none, and gives the best bound: any K' gives
+        d_opt(K') - B(K'), as the environment may play a completion of K' attaining B(K').
+        Shutting one path only saved a quarter to a third of the tests on dense cities (8x8,
+        49 doors: 149 k against 198 k); shutting until none is left saves more where the
+        regret is high (9x9 with 64 doors, seed 3, regret 29: 4 M tests and 228 s, 2.4 M after
+        two paths, 174 k and 44 s at the end) and can cost more in distances than it saves where
+        it is not (8x8 seed 2: 4.5 s against 2.7 s). Not where B needs the winning-move
+        restriction: there each B is a search of its own (corridor rooms 16 / 24: 2.1 s
+        against 1.6 s)."""
         s, known, opened = key
         d, closed = self.dist, known & ~opened
         best, shut = -INF, 0
