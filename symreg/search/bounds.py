@@ -54,7 +54,7 @@ class Distances:
             atom += 1 if f.kind == "door" else len(f.domain)
             self.monotone &= f.kind == "door"
         self.all_atoms = (1 << atom) - 1
-        self.atoms = [self._values(i, range(len(f.domain)))
+        self.atoms = [self._atoms_of(i, range(len(f.domain)))
                       for i, f in enumerate(world.facts)]
         self.owner = [self.atoms[f] for f in range(len(world.facts)) for _ in
                       range(1 if world.facts[f].kind == "door" else len(world.facts[f].domain))]
@@ -101,7 +101,7 @@ class Distances:
         self._worlds: dict[int, int] = {}  # closed -> the atoms B's play left possible
         self.region = None  # W (``winning.py``), where patterns may bind
 
-    def _values(self, f: int, values) -> int:
+    def _atoms_of(self, f: int, values) -> int:
         """The atoms of fact f's ``values`` (a door's closed value has none)."""
         if self.world.facts[f].kind == "door":
             return (1 << self.base[f]) if OPEN in values else 0
@@ -118,7 +118,7 @@ class Distances:
             return None
         if self.world.facts[f].kind == "pattern" and len(values) == len(self.world.facts[f].domain):
             return 0
-        return self._values(f, values)
+        return self._atoms_of(f, values)
 
     @property
     def start(self) -> int:
@@ -404,7 +404,7 @@ class Distances:
         for f, v in enumerate(k):
             if v is not None:
                 known |= self.atoms[f]
-                opened |= self._values(f, (v,))
+                opened |= self._atoms_of(f, (v,))
         return known, opened
 
     def knowledge(self, known: int, opened: int) -> tuple:
