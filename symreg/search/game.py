@@ -105,8 +105,8 @@ class Game:
         d_opt(K') - B(K'), as the environment may play a completion of K' attaining B(K').
         Shutting one path only saved a quarter to a third of the tests on dense cities (8x8,
         49 doors: 149 k against 198 k); shutting until none is left saves more where the
-        regret is high (9x9 with 64 doors, seed 3, regret 29: 4 M tests and 228 s, 2.4 M after
-        two paths, 174 k and 44 s at the end) and can cost more in distances than it saves where
+        regret is high (9x9 with 64 doors, seed 3, regret 29: 4 M tests and 212 s, 2.4 M after
+        two paths, 174 k and 45 s at the end) and can cost more in distances than it saves where
         it is not (8x8 seed 2: 4.5 s against 2.7 s). Not where B needs the winning-move
         restriction: there each B is a search of its own (corridor rooms 16 / 24: 2.1 s
         against 1.6 s)."""
