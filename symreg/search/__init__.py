@@ -182,15 +182,18 @@ class SearchEngine:
 
     def _tie_break(self, game: Game, order, stats: dict) -> tuple:
         """(the tie-broken strategy's moves, ``tiebreak.py``, or the search's own strategy,
-        and the search's own strategy's vertex-by-vertex evaluation or None). Where the
-        search's own strategy is too large to value vertex by vertex (facts seen on the way
-        multiply its vertices), so is the part of the arena where moves attain the value, and
-        ties stay unbroken: ``stats["ties_unbroken"]`` says why (the solution's tie-break is
-        then "none"). Else the tie-break may cost half what the search did, in tests and in
-        vertices, or a fixed allowance where that is more (8x8 city with 49 doors, seed 3:
-        with no limit the attempt took 67 s and 11 GB where the search took 7 s)."""
+        and the search's own strategy's vertex-by-vertex evaluation or None). The tie-break
+        may cost half what the search did, in tests and in vertices, or a fixed allowance
+        where that is more (8x8 city with 49 doors, seed 3: with no limit the attempt took
+        67 s and 11 GB where the search took 7 s). Where the search's own strategy visits
+        more than twice those vertices (facts seen on the way multiply them), so does the
+        part of the arena where moves attain the value, and ties stay unbroken:
+        ``stats["ties_unbroken"]`` says why (the solution's tie-break is then "none"); the
+        bounded evaluation values the strategy instead (8x8 seed 3: the attempt to value it
+        vertex by vertex, up to 195 k, took 46 of 66 s)."""
+        tests = vertices = max(10 * FIRST_TRY, game.tests // 2)
         own = evaluate(self.dist, game.choose, self.roots,
-                       EVALUATION_BUDGET // len(self.dist.back))
+                       min(2 * vertices, EVALUATION_BUDGET // len(self.dist.back)))
         if own is None:
             if self.budget is not None:
                 raise OverBudget
@@ -198,7 +201,6 @@ class SearchEngine:
                                       "to compare strategies on them; --engine symbolic "
                                       "breaks ties")
             return game.choose, None
-        tests = vertices = max(10 * FIRST_TRY, game.tests // 2)
         tie, budget = TieBreak(game, order, vertices), game.budget
         game.budget = game.tests + tests if budget is None else budget
         try:

@@ -156,6 +156,16 @@ class Distances:
             s = t * nq + self.step[q][t]
         return extra
 
+    def _from_start(self, closed: int) -> float:
+        """d_opt(K) at the start alone: from the row where the search made one, else by an
+        A* that keeps nothing. B(K) is asked at every end of a strategy's plays, mostly for
+        knowledges whose rows nothing else needs (8x8 city with 49 doors, seed 3: valuing the
+        search's strategy up to 40 k vertices takes 17 s with rows, 3-8 s so)."""
+        usable = self.all_atoms & ~closed
+        if len(self.back) > WHOLE_GRAPH or usable in self._graphs:
+            return self.optimistic(closed, self.start)
+        return self._astar({}, self.start, usable)[0]
+
     def _at(self, usable: int, s: int) -> tuple[float, int]:
         """(distance to acceptance, next region) at s over the passages whose gate meets
         ``usable``: small product graphs get every state at once, large ones an A* per state."""
@@ -279,7 +289,7 @@ class Distances:
         if self.binding:
             return self._cooperative(closed) if self.monotone else self._winning_play(closed)
         if self.monotone:
-            return self.optimistic(closed, self.start)     # T_opt(K), Fact 3
+            return self._from_start(closed)     # T_opt(K), Fact 3
         return self._consistent(closed)
 
     def _consistent(self, closed: int) -> float:
