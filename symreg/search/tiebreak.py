@@ -2,9 +2,10 @@
 
 The set S* and the two orders are defined in ``docs/design.md`` ("Tie-break"). Here, over the
 vertices S* can reach from the start: the exact value V(v) from the game's memo of proven
-bounds (one MTD(f) per vertex, most of its tests already answered), the attaining moves by one
-null-window test per outcome (V(u) <= V(v) - w), and the tie-break's score by a depth-first
-recursion over attaining moves only:
+bounds (mostly one test just below the proven upper bound), the attaining moves by one
+null-window test per outcome (V(u) <= V(v) - w), asked only of moves whose bound could still
+beat the best score found, and the tie-break's score by a depth-first recursion over
+attaining moves only:
 
 - worst case: W(v) = min over attaining moves of w + max W(outcomes); no strategy's worst case
   is below d_pess in a door world (the world closing every unknown door), nor below d_opt,
@@ -48,18 +49,27 @@ class TieBreak:
         return max(scores) if self.worst else min(scores)
 
     def _exact(self, key: Key) -> float:
+        """V(key). Here the proven upper bound is mostly the value (the parent's attaining
+        test proved it): one test below it, and MTD(f) from below only where that succeeds
+        (6x6 city with 25 doors: 797 of 800 vertices, 8476 tests by MTD(f) alone)."""
         v = self.value.get(key)
         if v is None:
             lo, hi = self.game.bounds(key)
+            if lo < hi < INF and self.game.test(key, hi - 1)[0] > hi - 1:
+                lo = hi
             v = self.value[key] = hi if lo == hi else self.game.value([key])
         return v
 
-    def _bound(self, key: Key) -> float:
-        """No strategy's score from ``key`` is below this."""
-        s, known, opened = key
-        if self.worst and self.dist.monotone:
-            return self.dist.pessimistic(opened, s)
-        return self.dist.optimistic(known & ~opened, s)
+    def _bound(self, key: Key, outs: list[Key]) -> float:
+        """No strategy's score after a move from ``key`` to ``outs`` is below this. In a door
+        world the bound is d_pess for the worst case and d_opt for the best, and the outcome
+        attaining it (every new door closed, or every one open) has key's masks: no new
+        distances for moves the recursion never takes."""
+        d, s = self.dist, outs[0][0]
+        if d.monotone:
+            _, known, opened = key
+            return d.pessimistic(opened, s) if self.worst else d.optimistic(known & ~opened, s)
+        return (max if self.worst else min)(d.optimistic(k & ~o, s) for s, k, o in outs)
 
     def _score(self, key: Key) -> float:
         score = self.score.get(key)
@@ -72,14 +82,14 @@ class TieBreak:
         if self.left < 0:
             raise OverBudget
         value, game, pick = self._exact(key), self.game, max if self.worst else min
-        moves = []
-        for w, t, outs in game.moves(key):
-            if all(game.test(u, value - w)[0] <= value - w for u in outs):
-                moves.append((w + pick(self._bound(u) for u in outs), t, w, outs))
+        moves = sorted(((w + self._bound(key, outs), t, w, outs)
+                        for w, t, outs in game.moves(key)), key=lambda m: (m[0], m[1]))
         best, choice = INF, -1
-        for bound, t, w, outs in sorted(moves, key=lambda m: (m[0], m[1])):
+        for bound, t, w, outs in moves:
             if bound > best or (bound == best and t > choice):
                 break
+            if not all(game.test(u, value - w)[0] <= value - w for u in outs):
+                continue        # does not attain the value (tested only where it could win)
             score = w + pick(self._score(u) for u in outs)
             if score < best or (score == best and t < choice):
                 best, choice = score, t
