@@ -190,6 +190,27 @@ def test_evaluation_of_large_search_strategies(seed, way, monkeypatch):
         check_witness(search, got)
 
 
+@pytest.mark.parametrize("seed", [*range(100), 293, 533])   # 293, 533: ties of sure paths
+def test_bounded_evaluation_on_dense_door_cities(seed):
+    """Where most doors never matter to the plan (a city with many of its spare streets
+    unknown), the bounded searches value the search's strategies as the pass over every vertex
+    they visit does: the best case keeps doors pending until the plan's move depends on them."""
+    from symreg.search.bounded import _best_case, bounded_evaluation
+    from symreg.search.evaluate import evaluate as one_by_one
+    rng = random.Random(seed)
+    size = rng.choice([3, 4, 5])
+    spec = parse(to_srg(city(size, rng.randint(2, (size - 1) ** 2), seed)), "city")
+    search = SearchEngine(spec)
+    for method in ("exact", "worst-case"):
+        stats: dict = {}
+        game = search._search(method, stats)
+        reference = one_by_one(search.dist, game.choose, search.roots, 10 ** 6)
+        assert _best_case(game, search.roots, [10 ** 6]) == reference.best_case_cost, method
+        if method == "exact":
+            got = bounded_evaluation(game, search.roots, stats["value"], 10 ** 6)
+            assert values(got) == values(reference)
+
+
 def test_first_try_past_its_budget_hands_the_world_to_the_symbolic_engine():
     """auto on few doors in a large map: a budgeted first try, then the symbolic layers, with
     the same exact regret and a solution that says what happened."""

@@ -7,8 +7,8 @@ the way multiplies them), this uses what the search proved instead:
   which is V, and no strategy's is below V;
 - witness: a depth-first search for a play whose cost - B(K_end) is V, pruned where the proven
   upper bound hi (the strategy's regret-to-go never exceeds it) is below what is still needed;
-- best case: an A* over the strategy's plays, with d_opt(K) as its heuristic (no play from a
-  vertex costs less; consistent, as knowledge only grows);
+- best case: an A* over the strategy's plays, with d_opt(K) as its heuristic, where in a door
+  world each door's answer waits until the strategy's move depends on it;
 - worst case: the most a play costs, where the strategy is the sure-edge plan in every vertex it
   can still reach (no remembered move refines the knowledge) in a door world: exactly d_pess
   there, the cost of the plan in the world that closes every unknown door. (With patterns no
@@ -77,9 +77,21 @@ def _attain(game: Game, v: Key, target: float, failed: set, counter) -> Optional
 
 
 def _best_case(game: Game, roots: list[Key], counter) -> float:
-    d = game.dist
-    h = lambda u: d.optimistic(u[1] & ~u[2], u[0])  # noqa: E731
-    heap = [(h(r), 0, r) for r in roots]
+    """An A* over the strategy's plays with d_opt(K) as its heuristic (no play from a vertex
+    costs less; consistent, as knowledge only grows). In a door world the environment's
+    answers wait until the strategy's move depends on them: a vertex is (s, known, opened,
+    pending), standing for every way of opening the pending doors, and one is decided only
+    where they would not all give the same move (``_undecided``). Decided at once, doors that
+    never matter multiplied the vertices: 8x8 city with 49 doors, seed 2, the plan throughout,
+    2.5 M vertices without an end."""
+    d, nq = game.dist, game.dist.nq
+    moved: dict[tuple[int, int], list[int]] = {}
+    for s, known, opened in game.move:
+        moved.setdefault((s, known), []).append(opened)
+    s0, known0, _ = roots[0]
+    starts = [(s0, known0, 0, known0)] if d.monotone else [r + (0,) for r in roots]
+    h = lambda v: d.optimistic(v[1] & ~v[2] & ~v[3], v[0])  # noqa: E731
+    heap = [(h(v), 0, v) for v in starts]
     heapq.heapify(heap)
     settled = set()
     while heap:
@@ -87,14 +99,55 @@ def _best_case(game: Game, roots: list[Key], counter) -> float:
         if v in settled:
             continue
         settled.add(v)
-        if _accepting(game, v):
+        s, known, opened, pending = v
+        if s % nq in d.accepting:
             return g
         _spend(counter)
-        w, outs = _step(game, v)
+        door = _undecided(game, v, moved)
+        if door:
+            w, rest = 0, pending & ~door
+            outs = [(s, known, opened | door, rest), (s, known, opened, rest)]
+        else:
+            x, q = divmod(s, nq)
+            t = game.choose((s, known, opened)) if not pending else d.plan(opened, s)
+            w = next(w for u, w, _ in d.out[x] if u == t)
+            new, u = d.seen[t] & ~known, t * nq + d.step[q][t]
+            outs = ([(u, known | new, opened, pending | new)] if d.monotone else
+                    [o + (0,) for o in d.outcomes(new, known, opened, u)])
         for u in outs:
             if u not in settled:
                 heapq.heappush(heap, (g + w + h(u), g + w, u))
     raise AssertionError("a winning strategy reaches acceptance")
+
+
+def _undecided(game: Game, v: tuple, moved: dict) -> int:
+    """A pending door whose answer the move at v depends on (0: none). With no remembered move
+    at a knowledge v stands for, the move is the plan's (``Distances.plan``), the same for
+    every answer when it is with every pending door closed and with every one open: the sure
+    distance cannot differ in between, nor can a lower-numbered region start a shortest path.
+    Else a door on a shortest path with every pending door open, where it differs."""
+    s, known, opened, pending = v
+    if not pending:
+        return 0
+    if any(not opened & ~o and not o & ~(opened | pending) for o in moved.get((s, known), ())):
+        return pending & -pending
+    d, every = game.dist, opened | pending
+    dist, least = d.pessimistic(opened, s), d.pessimistic(every, s)
+    move = d.lowest(opened, s, dist)
+    if move is None:                    # a zero-cost plateau: the move is the tree's
+        return pending & -pending
+    if least == dist:
+        other = d.lowest(every, s, dist)
+        if other == move:
+            return 0
+        if d.gate(s, other) & pending:
+            return d.gate(s, other) & pending
+        s = other * d.nq + d.step[s % d.nq][other]
+    while True:                         # the path is shorter than the sure one: a door is on it
+        t = d.plan(every, s)
+        if d.gate(s, t) & pending:
+            return d.gate(s, t) & pending
+        s = t * d.nq + d.step[s % d.nq][t]
 
 
 def _refined(game: Game) -> set[tuple[int, int]]:

@@ -134,8 +134,25 @@ class Distances:
         return self._at(opened, s)[0]
 
     def plan(self, opened: int, s: int) -> int:
-        """The next region of the sure-edge plan at s (-1: none)."""
-        return self._at(opened, s)[1]
+        """The next region of the sure-edge plan at s (-1: none): the lowest-numbered one over
+        a passage of positive cost on a shortest sure path, so that the move follows from the
+        distances alone (``bounded.py`` relies on it); on a zero-cost plateau, the next region
+        of the shortest-path tree."""
+        d, t = self._at(opened, s)
+        lowest = self.lowest(opened, s, d)
+        return t if lowest is None else lowest
+
+    def lowest(self, opened: int, s: int, d: float):
+        """The lowest-numbered region over a passage of positive cost that starts a sure path
+        of length d from s (None: there is none)."""
+        x, q = divmod(s, self.nq)
+        return min((t for t, w, gate in self.out[x] if w and (not gate or opened & gate)
+                    and w + self._at(opened, t * self.nq + self.step[q][t])[0] == d),
+                   default=None)
+
+    def gate(self, s: int, t: int) -> int:
+        """The gate of the passage from s's region to region t."""
+        return next(gate for u, _, gate in self.out[s // self.nq] if u == t)
 
     def blocking(self, known: int, closed: int, s: int) -> int:
         """The atoms known false in a refinement of K that shuts each gated passage of the
@@ -146,8 +163,7 @@ class Distances:
             t = self._at(usable, s)[1]
             if t < 0:
                 break
-            x, q = divmod(s, nq)
-            gate = next(gate for u, _, gate in self.out[x] if u == t)
+            q, gate = s % nq, self.gate(s, t)
             if gate:
                 atoms = self.owner[gate.bit_length() - 1]
                 if not (known | extra) & atoms:
@@ -308,8 +324,7 @@ class Distances:
             t = self._at(usable, s)[1]
             if t < 0:
                 break                   # no path at all: the A* says so
-            x, q = divmod(s, nq)
-            gate = next(gate for u, _, gate in self.out[x] if u == t)
+            q, gate = s % nq, self.gate(s, t)
             if gate:
                 possible &= ~(owner[gate.bit_length() - 1] & ~gate)
                 if not possible & gate:
