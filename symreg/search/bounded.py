@@ -33,7 +33,7 @@ def bounded_evaluation(game: Game, roots: list[Key], value: float,
         counter = [budget]
         path = next(p for p in (_attain(game, r, value, set(), counter) for r in roots) if p)
         best = _best_case(game, roots, counter)
-        worst = max(_worst_case(game, r, {}, set(_refined(game)), counter) for r in roots)
+        worst = max(_worst_case(game, r, {}, Remembered(game), counter) for r in roots)
     except OverBudget:
         return None
     cost = sum(_step(game, v)[0] for v in path[:-1])
@@ -150,19 +150,39 @@ def _undecided(game: Game, v: tuple, moved: dict) -> int:
         s = t * d.nq + d.step[s % d.nq][t]
 
 
-def _refined(game: Game) -> set[tuple[int, int]]:
-    """The knowledges (known, opened) of the vertices with a remembered move."""
-    return {(k, o) for _, k, o in game.move}
+class Remembered:
+    """The knowledges of the remembered moves, as bitsets over them per atom, to ask whether
+    one refines a knowledge K in a few big-integer operations per atom K knows (8x8 city with
+    49 doors, seed 1: 20 k remembered moves, and a scan of them at each of 11 k vertices took
+    145 s)."""
+
+    def __init__(self, game: Game):
+        pairs = list({(k, o) for _, k, o in game.move})
+        self.every = (1 << len(pairs)) - 1
+        atoms = game.dist.all_atoms.bit_length()
+        # every pair's atoms as a row of digits, then each atom's column read as an integer
+        known = "".join(f"{k:0{atoms}b}"[::-1] for k, _ in reversed(pairs))
+        opened = "".join(f"{o:0{atoms}b}"[::-1] for _, o in reversed(pairs))
+        self.lacking = [self.every & ~int(known[a::atoms] or "0", 2) for a in range(atoms)]
+        self.opening = [int(opened[a::atoms] or "0", 2) for a in range(atoms)]
+
+    def refine(self, known: int, opened: int) -> bool:
+        """Whether some remembered knowledge knows all K knows, with the same answers."""
+        left = self.every
+        while known and left:
+            a = (known & -known).bit_length() - 1
+            known &= known - 1
+            left &= ~self.lacking[a] & (self.opening[a] if opened >> a & 1 else ~self.opening[a])
+        return bool(left)
 
 
-def _worst_case(game: Game, v: Key, memo: dict, moved: set, counter) -> float:
+def _worst_case(game: Game, v: Key, memo: dict, moved: Remembered, counter) -> float:
     if v in memo:
         return memo[v]
     s, known, opened = v
     if _accepting(game, v):
         return 0
-    if game.dist.monotone and not any(k & known == known and o & known == opened
-                                      for k, o in moved):
+    if game.dist.monotone and not moved.refine(known, opened):
         memo[v] = game.dist.pessimistic(opened, s)   # the plan from here on
         return memo[v]
     _spend(counter)
