@@ -133,8 +133,8 @@ class _Builder:
     def build(self) -> Spec:
         try:
             tree = _parser().parse(self.text if self.text.endswith("\n") else self.text + "\n")
-        except lark.exceptions.VisitError as error:   # raised in a rule's callback: --timeout's
-            raise error.orig_exc from None              # alarm, on a slow machine
+        except lark.exceptions.VisitError as error:   # raised in a rule's callback, e.g.
+            raise error.orig_exc from None              # --timeout's alarm: not a syntax error
         except lark.exceptions.LarkError as error:
             raise self.syntax_error(error) from None
         by_kind: dict[str, list[Tree]] = {}

@@ -51,7 +51,8 @@ class TieBreak:
     def _exact(self, key: Key) -> float:
         """V(key). Here the proven upper bound is mostly the value (the parent's attaining
         test proved it): one test below it, and MTD(f) from below only where that succeeds
-        (6x6 city with 25 doors: 797 of 800 vertices, 8476 tests by MTD(f) alone)."""
+        (6x6 city with 25 doors: so on 797 of 800 vertices; 8476 tests by MTD(f) alone,
+        5643 so)."""
         v = self.value.get(key)
         if v is None:
             lo, hi = self.game.bounds(key)
