@@ -20,24 +20,28 @@ from .game import Key
 def evaluate(dist: Distances, choose: Callable[[Key], int], roots: list[Key],
              budget: int) -> Optional[Evaluation]:
     """None when the strategy visits more than ``budget`` vertices (facts that do not matter
-    multiply them; the symbolic evaluation does not mind them)."""
+    multiply them; the symbolic evaluation does not mind them). The vertices are found first
+    and valued after, so that a strategy past the budget costs no B(K): on a 9x9 city with 64
+    doors, seed 1, B was 85 % of the time of finding 40 k vertices."""
     world, nq = dist.world, dist.nq
-    value: dict[Key, tuple] = {}      # key -> (regret, worst, best, next key or None, cost)
-    children: dict[Key, tuple] = {}   # expanded, not yet valued: (cost, outcomes)
+    step: dict[Key, Optional[tuple]] = {}   # key -> (cost, outcomes); None where accepting
+    order: list[Key] = []                   # every key after its outcomes
+    finished: set[Key] = set()
     for root in roots:
         stack = [root]
         while stack:
             v = stack[-1]
-            if v in value:
+            if v in finished:
                 stack.pop()
-                continue
-            s, known, opened = v
-            x, q = divmod(s, nq)
-            if v not in children:
-                if q in dist.accepting:
-                    value[v] = (-dist.best(known & ~opened), 0, 0, None, 0)
-                    stack.pop()
-                    continue
+            elif v in step:                 # its outcomes are finished
+                finished.add(v)
+                order.append(v)
+                stack.pop()
+            elif v[0] % nq in dist.accepting:
+                step[v] = None
+            else:
+                s, known, opened = v
+                x, q = divmod(s, nq)
                 t = choose(v)
                 cost = next((w for u, w, gate in dist.out[x] if u == t
                              and (not gate or opened & gate)), None)
@@ -48,18 +52,21 @@ def evaluate(dist: Distances, choose: Callable[[Key], int], roots: list[Key],
                 outs = dist.outcomes(dist.seen[t] & ~known, known, opened,
                                      t * nq + dist.step[q][t])
                 for u in outs:
-                    if u in children:
+                    if u in step and u not in finished:     # on the way here
                         return _failure(dist, u, looped=True)
-                children[v] = (cost, outs)
-                if len(children) + len(value) > budget:
+                step[v] = (cost, outs)
+                if len(step) > budget:
                     return None
-                stack.extend(u for u in outs if u not in value)
-                continue
-            w, outs = children.pop(v)
-            top = max(outs, key=lambda u: value[u][0])     # the first that attains the max
-            value[v] = (w + value[top][0], w + max(value[u][1] for u in outs),
-                        w + min(value[u][2] for u in outs), top, w)
-            stack.pop()
+                stack.extend(u for u in outs if u not in finished)
+    value: dict[Key, tuple] = {}      # key -> (regret, worst, best, next key or None, cost)
+    for v in order:
+        if step[v] is None:
+            value[v] = (-dist.best(v[1] & ~v[2]), 0, 0, None, 0)
+            continue
+        w, outs = step[v]
+        top = max(outs, key=lambda u: value[u][0])     # the first that attains the max
+        value[v] = (w + value[top][0], w + max(value[u][1] for u in outs),
+                    w + min(value[u][2] for u in outs), top, w)
     start = max(roots, key=lambda u: value[u][0])
     return Evaluation(True, value[start][0], max(value[u][1] for u in roots),
                       min(value[u][2] for u in roots), _witness(dist, value, start))
