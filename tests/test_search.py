@@ -211,6 +211,32 @@ def test_bounded_evaluation_on_dense_door_cities(seed):
             assert values(got) == values(reference)
 
 
+@pytest.mark.parametrize("seed", range(60))
+def test_strategy_relation_with_pending_doors(seed):
+    """The search's strategy as a BDD relation, one cube per set of vertices that differ only in
+    doors its move does not depend on: the relation of following it through every reveal, for
+    its own strategy and a tie-broken one, on dense cities and on worlds with zero-cost edges."""
+    from symreg.engine import relation_by_play
+    from symreg.symbolic.backend import Backend
+    from symreg.symbolic.encoding import Encoding
+    rng = random.Random(seed)
+    size = rng.choice([3, 4, 5])
+    world = (city(size, rng.randint(2, (size - 1) ** 2), seed) if seed % 2 else
+             shortcut_world(rng, max_regions=6, max_doors=3))
+    spec = parse(to_srg(world), "<random>")
+    search = SearchEngine(spec)
+    if not search.winnable or not search.dist.monotone:
+        return
+    for tie_break in ("none", "worst-case"):
+        got = search.solve("exact", tie_break)
+        if got.engine != "search":      # (a tie-break with zero-cost edges)
+            continue
+        assert got.strategy.table is not None
+        enc = Encoding(spec.world, spec.automaton, Backend())
+        expected = relation_by_play(got.strategy, spec.world, spec.automaton, enc)
+        assert got.strategy.relation(enc) == expected, (tie_break, to_srg(world))
+
+
 def test_first_try_past_its_budget_hands_the_world_to_the_symbolic_engine():
     """auto on few doors in a large map: a budgeted first try, then the symbolic layers, with
     the same exact regret and a solution that says what happened."""

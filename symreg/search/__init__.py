@@ -33,7 +33,7 @@ from ..result import Evaluation, Run, Solution
 from ..symbolic import SymbolicStrategy
 from ..symbolic.layers import extract, value_layers
 from .bounds import INF, Distances
-from .bounded import bounded_evaluation
+from .bounded import bounded_evaluation, remembered_at, undecided
 from .evaluate import evaluate, key_of
 from .game import Game, Key, OverBudget, initial
 from .tiebreak import TieBreak
@@ -63,19 +63,59 @@ FIRST_TRY = 2000
 
 
 class SearchStrategy:
-    """A positional strategy given by a function on search keys (remembered moves, plans)."""
+    """A positional strategy given by a function on search keys (remembered moves, plans).
+    ``table``: where it is a table of remembered moves and the sure-edge plan elsewhere."""
 
     encoding = None  # not a BDD: ``relation`` encodes the vertices it visits
 
-    def __init__(self, dist: Distances, choose_key):
-        self.dist, self.choose_key = dist, choose_key
+    def __init__(self, dist: Distances, choose_key, table: Optional[dict] = None):
+        self.dist, self.choose_key, self.table = dist, choose_key, table
 
     def choose(self, v) -> Optional[str]:
         t = self.choose_key(key_of(self.dist, v))
         return None if t < 0 else self.dist.world.region_names[t]
 
     def relation(self, enc):
-        return relation_by_play(self, self.dist.world, self.dist.dfa, enc)
+        """S(x, q, K, x') on the vertices it visits. For a table and the plan in a door world,
+        one cube per set of vertices that differ only in pending doors (``bounded.py``: the
+        plan's move does not depend on them), their value bits left free: the plan on 8x8
+        with 49 doors visits too many vertices to encode one by one, a 9x9 strategy with
+        20 k remembered moves took 138 s so."""
+        d = self.dist
+        if self.table is None or not d.monotone:
+            return relation_by_play(self, d.world, d.dfa, enc)
+        layout, bdd, moved, nq = enc.layout, enc.bdd, remembered_at(self.table), d.nq
+        s, known, _ = initial(d)[0]
+        todo = [(s, known, 0, known)]
+        seen, moves = set(todo), bdd.false
+        while todo:
+            v = todo.pop()
+            s, known, opened, pending = v
+            x, q = divmod(s, nq)
+            if q in d.accepting:
+                continue
+            door = undecided(d, v, moved)
+            if door:
+                after = [(s, known, opened | door, pending & ~door),
+                         (s, known, opened, pending & ~door)]
+            else:
+                t = self.choose_key((s, known, opened)) if not pending else d.plan(opened, s)
+                if t < 0 or not any(u == t and (not gate or opened & gate)
+                                    for u, _, gate in d.out[x]):
+                    continue
+                cube = layout.move(x, q, d.knowledge(known, opened), t)
+                for f, atoms in enumerate(d.atoms):
+                    if atoms & pending:
+                        for bit in layout.value[f]:
+                            del cube[bit]
+                moves |= bdd.cube(cube)
+                new = d.seen[t] & ~known
+                after = [(t * nq + d.step[q][t], known | new, opened, pending | new)]
+            for u in after:
+                if u not in seen:
+                    seen.add(u)
+                    todo.append(u)
+        return moves
 
 
 class SearchEngine:
@@ -144,14 +184,15 @@ class SearchEngine:
         try:
             game = None if method == "optimistic" else self._search(method, stats)
             choose = game.choose if game else self._free_space_plan()
+            table = game.move if game else None    # remembered moves, the plan elsewhere
             tied = game is not None and tie_break != "none"
             t0 = time.perf_counter()
             own = None   # the search's own strategy, valued vertex by vertex before a tie-break
             if tied:
-                choose, own = self._tie_break(game, tie_break, stats)
+                choose, own, table = self._tie_break(game, tie_break, stats)
             t1 = time.perf_counter()
             with self.progress.phase("exact evaluation"):
-                strategy, evaluation = self._evaluate(game, choose, stats, tied, own)
+                strategy, evaluation = self._evaluate(game, choose, table, stats, tied, own)
         except OverBudget:
             tried = sum(self.phases.values()) + time.perf_counter() - start
             return self._delegate(method, f"the first try ran past its budget of {self.budget} "
@@ -182,7 +223,8 @@ class SearchEngine:
 
     def _tie_break(self, game: Game, order, stats: dict) -> tuple:
         """(the tie-broken strategy's moves, ``tiebreak.py``, or the search's own strategy,
-        and the search's own strategy's vertex-by-vertex evaluation or None). The tie-break
+        the search's own strategy's vertex-by-vertex evaluation or None, and the chosen
+        strategy's remembered moves: the plan is its move elsewhere). The tie-break
         may cost half what the search did, in tests and in vertices, or a fixed allowance
         where that is more (8x8 city with 49 doors, seed 3: with no limit the attempt took
         67 s and 11 GB where the search took 7 s). Where the search's own strategy visits
@@ -200,7 +242,7 @@ class SearchEngine:
             stats["ties_unbroken"] = ("the search's strategy visits too many knowledge states "
                                       "to compare strategies on them; --engine symbolic "
                                       "breaks ties")
-            return game.choose, None
+            return game.choose, None, game.move
         tie, budget = TieBreak(game, order, vertices), game.budget
         game.budget = game.tests + tests if budget is None else budget
         try:
@@ -212,13 +254,13 @@ class SearchEngine:
             stats["ties_unbroken"] = (f"the moves attaining the value need more than {tests} "
                                       f"tests or {vertices} vertices to compare; --engine "
                                       "symbolic breaks ties")
-            return game.choose, own
+            return game.choose, own, game.move
         finally:
             game.budget = budget
-        return tie.choose, own
+        return tie.choose, own, {**game.move, **tie.choice}
 
-    def _evaluate(self, game: Optional[Game], choose, stats: dict, tied: bool = False,
-                  own: Optional[Evaluation] = None):
+    def _evaluate(self, game: Optional[Game], choose, table: Optional[dict], stats: dict,
+                  tied: bool = False, own: Optional[Evaluation] = None):
         """(strategy, its exact evaluation): vertex by vertex within the budget, else by the
         bounded searches over its plays, else on BDDs (``stats["evaluation"]`` says which);
         (None, None) for a free-space plan too large to value vertex by vertex. A tie-broken
@@ -234,7 +276,7 @@ class SearchEngine:
             evaluation = evaluate(self.dist, choose, self.roots, INF if tie_broken else budget)
         if evaluation is not None:
             stats["evaluation"] = "search"
-            return SearchStrategy(self.dist, choose), evaluation
+            return SearchStrategy(self.dist, choose, table), evaluation
         if self.budget is not None:
             raise OverBudget
         if game is None:
@@ -243,7 +285,7 @@ class SearchEngine:
             evaluation = bounded_evaluation(game, self.roots, stats["value"], budget)
             if evaluation is not None:
                 stats["evaluation"] = "bounded"
-                return SearchStrategy(self.dist, choose), evaluation
+                return SearchStrategy(self.dist, choose, table), evaluation
         if not self.dist.monotone:  # the symbolic sure-edge plan lacks passages ours has
             return None, None
         strategy, stats["evaluation"] = self._as_bdd(game), "symbolic"

@@ -23,6 +23,7 @@ import heapq
 from typing import Optional
 
 from ..result import Evaluation
+from .bounds import Distances
 from .evaluate import witness_of
 from .game import Game, Key, OverBudget
 
@@ -81,13 +82,11 @@ def _best_case(game: Game, roots: list[Key], counter) -> float:
     costs less; consistent, as knowledge only grows). In a door world the environment's
     answers wait until the strategy's move depends on them: a vertex is (s, known, opened,
     pending), standing for every way of opening the pending doors, and one is decided only
-    where they would not all give the same move (``_undecided``). Decided at once, doors that
+    where they would not all give the same move (``undecided``). Decided at once, doors that
     never matter multiplied the vertices: 8x8 city with 49 doors, seed 2, the plan throughout,
     2.5 M vertices without an end."""
     d, nq = game.dist, game.dist.nq
-    moved: dict[tuple[int, int], list[int]] = {}
-    for s, known, opened in game.move:
-        moved.setdefault((s, known), []).append(opened)
+    moved = remembered_at(game.move)
     s0, known0, _ = roots[0]
     starts = [(s0, known0, 0, known0)] if d.monotone else [r + (0,) for r in roots]
     h = lambda v: d.optimistic(v[1] & ~v[2] & ~v[3], v[0])  # noqa: E731
@@ -103,7 +102,7 @@ def _best_case(game: Game, roots: list[Key], counter) -> float:
         if s % nq in d.accepting:
             return g
         _spend(counter)
-        door = _undecided(game, v, moved)
+        door = undecided(d, v, moved)
         if door:
             w, rest = 0, pending & ~door
             outs = [(s, known, opened | door, rest), (s, known, opened, rest)]
@@ -120,7 +119,15 @@ def _best_case(game: Game, roots: list[Key], counter) -> float:
     raise AssertionError("a winning strategy reaches acceptance")
 
 
-def _undecided(game: Game, v: tuple, moved: dict) -> int:
+def remembered_at(table: dict) -> dict[tuple[int, int], list[int]]:
+    """The opened masks of a table of remembered moves, by (state, known)."""
+    moved: dict[tuple[int, int], list[int]] = {}
+    for s, known, opened in table:
+        moved.setdefault((s, known), []).append(opened)
+    return moved
+
+
+def undecided(d: Distances, v: tuple, moved: dict) -> int:
     """A pending door whose answer the move at v depends on (0: none). With no remembered move
     at a knowledge v stands for, the move is the plan's (``Distances.plan``), the same for
     every answer when it is with every pending door closed and with every one open: the sure
@@ -131,7 +138,7 @@ def _undecided(game: Game, v: tuple, moved: dict) -> int:
         return 0
     if any(not opened & ~o and not o & ~(opened | pending) for o in moved.get((s, known), ())):
         return pending & -pending
-    d, every = game.dist, opened | pending
+    every = opened | pending
     dist, least = d.pessimistic(opened, s), d.pessimistic(every, s)
     move = d.lowest(opened, s, dist)
     if move is None:                    # a zero-cost plateau: the move is the tree's
