@@ -74,6 +74,7 @@ class Distances:
                     t = world.region_index[e.target]
                     first.setdefault(t, (t, e.cost, gate))
             self.out.append(list(first.values()))
+        self.gates = [{t: gate for t, _, gate in edges} for edges in self.out]
         # back[s]: (predecessor product state, cost, gate) over non-accepting predecessors
         self.back: list[list[tuple[int, int, int]]] = [[] for _ in range(len(names) * nq)]
         for x, edges in enumerate(self.out):
@@ -152,15 +153,27 @@ class Distances:
 
     def gate(self, s: int, t: int) -> int:
         """The gate of the passage from s's region to region t."""
-        return next(gate for u, _, gate in self.out[s // self.nq] if u == t)
+        return self.gates[s // self.nq][t]
+
+    def _next(self, usable: int):
+        """The next region at every state over the passages whose gate meets ``usable``,
+        indexable by state: one row where the graph is small, else the A* per state. (The
+        closing refinement follows optimistic paths state by state: on 9x9 with 64 doors, seed
+        3, 25 M such steps; side by side, the search took 164 s looking each one up, 103 s
+        so.)"""
+        if len(self.back) <= WHOLE_GRAPH:
+            entry = self._graphs.get(usable)
+            return (entry or self._whole(usable))[1]
+        return _Steps(self, usable)
 
     def blocking(self, known: int, closed: int, s: int) -> int:
         """The atoms known false in a refinement of K that shuts each gated passage of the
         optimistic path from s whose fact K does not know: the door closed, the pattern at its
         lowest value without the passage."""
         extra, nq, usable = 0, self.nq, self.all_atoms & ~closed
+        following = self._next(usable)
         while s % nq not in self.accepting:
-            t = self._at(usable, s)[1]
+            t = following[s]
             if t < 0:
                 break
             q, gate = s % nq, self.gate(s, t)
@@ -320,8 +333,9 @@ class Distances:
         nq, owner = self.nq, self.owner
         s = self.start
         possible = usable = self.all_atoms & ~closed
+        following = self._next(usable)
         while s % nq not in self.accepting:
-            t = self._at(usable, s)[1]
+            t = following[s]
             if t < 0:
                 break                   # no path at all: the A* says so
             q, gate = s % nq, self.gate(s, t)
@@ -452,3 +466,13 @@ class Distances:
         possible = self._worlds.get(closed, self.all_atoms & ~closed)
         return tuple(self._value(f, opened if known & self.atoms[f] else possible)
                      for f in range(len(self.world.facts)))
+
+
+class _Steps:
+    """The next region per state by the A* (``Distances._next`` on a large graph)."""
+
+    def __init__(self, dist: Distances, usable: int):
+        self.dist, self.usable = dist, usable
+
+    def __getitem__(self, s: int) -> int:
+        return self.dist._at(self.usable, s)[1]
