@@ -33,7 +33,7 @@ from ..result import Evaluation, Run, Solution
 from ..symbolic import SymbolicStrategy
 from ..symbolic.layers import extract, value_layers
 from .bounds import INF, Distances
-from .bounded import bounded_evaluation, remembered_at, undecided
+from .bounded import bounded_evaluation, deferred_step, remembered_at
 from .evaluate import evaluate, key_of
 from .game import Game, Key, OverBudget, initial
 from .tiebreak import TieBreak
@@ -94,12 +94,8 @@ class SearchStrategy:
             x, q = divmod(s, nq)
             if q in d.accepting:
                 continue
-            door = undecided(d, v, moved)
-            if door:
-                after = [(s, known, opened | door, pending & ~door),
-                         (s, known, opened, pending & ~door)]
-            else:
-                t = self.choose_key((s, known, opened)) if not pending else d.plan(opened, s)
+            t, after = deferred_step(d, v, moved, self.choose_key)
+            if t is not None:
                 if t < 0 or not any(u == t and (not gate or opened & gate)
                                     for u, _, gate in d.out[x]):
                     continue
@@ -109,8 +105,6 @@ class SearchStrategy:
                         for bit in layout.value[f]:
                             del cube[bit]
                 moves |= bdd.cube(cube)
-                new = d.seen[t] & ~known
-                after = [(t * nq + d.step[q][t], known | new, opened, pending | new)]
             for u in after:
                 if u not in seen:
                     seen.add(u)

@@ -82,7 +82,7 @@ def _best_case(game: Game, roots: list[Key], counter) -> float:
     costs less; consistent, as knowledge only grows). In a door world the environment's
     answers wait until the strategy's move depends on them: a vertex is (s, known, opened,
     pending), standing for every way of opening the pending doors, and one is decided only
-    where they would not all give the same move (``undecided``). Decided at once, doors that
+    where they would not all give the same move (``_undecided``). Decided at once, doors that
     never matter multiplied the vertices: 8x8 city with 49 doors, seed 2, the plan throughout,
     2.5 M vertices without an end."""
     d, nq = game.dist, game.dist.nq
@@ -98,25 +98,35 @@ def _best_case(game: Game, roots: list[Key], counter) -> float:
         if v in settled:
             continue
         settled.add(v)
-        s, known, opened, pending = v
+        s = v[0]
         if s % nq in d.accepting:
             return g
         _spend(counter)
-        door = undecided(d, v, moved)
-        if door:
-            w, rest = 0, pending & ~door
-            outs = [(s, known, opened | door, rest), (s, known, opened, rest)]
-        else:
-            x, q = divmod(s, nq)
-            t = game.choose((s, known, opened)) if not pending else d.plan(opened, s)
-            w = next(w for u, w, _ in d.out[x] if u == t)
-            new, u = d.seen[t] & ~known, t * nq + d.step[q][t]
-            outs = ([(u, known | new, opened, pending | new)] if d.monotone else
-                    [o + (0,) for o in d.outcomes(new, known, opened, u)])
+        t, outs = deferred_step(d, v, moved, game.choose)
+        w = next((w for u, w, _ in d.out[s // nq] if u == t), 0)   # (0: a door decided)
         for u in outs:
             if u not in settled:
                 heapq.heappush(heap, (g + w + h(u), g + w, u))
     raise AssertionError("a winning strategy reaches acceptance")
+
+
+def deferred_step(d: Distances, v: tuple, moved: dict, choose) -> tuple[Optional[int], list]:
+    """(the region moved to, the vertices after) from a vertex with pending doors, under a
+    strategy that is ``choose`` where there are none and the sure-edge plan wherever
+    ``moved`` has no move: (None, both answers) where a door must be decided first. The doors
+    a move sees are pending in a door world and answered at once with patterns."""
+    s, known, opened, pending = v
+    door = _undecided(d, v, moved)
+    if door:
+        rest = pending & ~door
+        return None, [(s, known, opened | door, rest), (s, known, opened, rest)]
+    q = s % d.nq
+    t = choose((s, known, opened)) if not pending else d.plan(opened, s)
+    if t < 0:
+        return t, []
+    new, u = d.seen[t] & ~known, t * d.nq + d.step[q][t]
+    return t, ([(u, known | new, opened, pending | new)] if d.monotone else
+               [o + (0,) for o in d.outcomes(new, known, opened, u)])
 
 
 def remembered_at(table: dict) -> dict[tuple[int, int], list[int]]:
@@ -127,7 +137,7 @@ def remembered_at(table: dict) -> dict[tuple[int, int], list[int]]:
     return moved
 
 
-def undecided(d: Distances, v: tuple, moved: dict) -> int:
+def _undecided(d: Distances, v: tuple, moved: dict) -> int:
     """A pending door whose answer the move at v depends on (0: none). With no remembered move
     at a knowledge v stands for, the move is the plan's (``Distances.plan``), the same for
     every answer when it is with every pending door closed and with every one open: the sure
