@@ -145,7 +145,9 @@ class Distances:
 
     def lowest(self, opened: int, s: int, d: float):
         """The lowest-numbered region over a passage of positive cost that starts a sure path
-        of length d from s (None: there is none)."""
+        of length d from s (None: there is none, or d is infinite: no sure path at all)."""
+        if d == INF:
+            return None
         x, q = divmod(s, self.nq)
         return min((t for t, w, gate in self.out[x] if w and (not gate or opened & gate)
                     and w + self._at(opened, t * self.nq + self.step[q][t])[0] == d),
