@@ -11,6 +11,7 @@ and best case must be its own.
 
 from __future__ import annotations
 
+import itertools
 import random
 
 import pytest
@@ -19,7 +20,7 @@ from hypothesis import HealthCheck, given, settings
 from symreg.engine import Engine, Strategy
 from symreg.explicit import ExplicitEngine
 from symreg.explicit.evaluate import evaluate
-from symreg.generate import city, patterns
+from symreg.generate import city, patterns, rooms
 from symreg.parser import parse
 from symreg.printer import to_srg
 from symreg.search import FIRST_TRY, SearchEngine
@@ -90,6 +91,40 @@ def test_binding_worlds(name):
     got = SearchEngine(spec).solve("exact", "none")
     assert got.stats["b_method"] == "winning-paths"
     assert got.evaluation.regret == ExplicitEngine(spec).solve("exact").evaluation.regret
+
+
+@pytest.mark.parametrize("seed", range(80))
+def test_best_response_through_winning_moves_for_any_knowledge(seed):
+    """B(K) where winning binds (corridor rooms with one-way doors, and shortcut worlds with
+    traps), asked for knowledges in a random order so that plays found for some answer others
+    (``Distances._cooperative``), against the explicit engine's cooperative distances."""
+    rng = random.Random(seed)
+    dist = None
+    while dist is None or not dist.binding:    # (most draws cannot trap the robot)
+        if seed % 2:
+            size = rng.randint(2, 4)
+            world = rooms(size, rng.randint(size, min(3 * size, 7)), rng.randrange(99))
+        else:
+            world = shortcut_world(rng, max_regions=6, max_doors=5)
+        spec = parse(to_srg(world), "<binding>")
+        dist = SearchEngine(spec).dist
+    explicit = ExplicitEngine(spec)
+    for _ in range(60):
+        k = tuple(rng.choice((None, *range(len(f.domain)))) for f in spec.world.facts)
+        known, opened = dist.masks(k)
+        assert dist.best(known & ~opened) == explicit.best(k)[0], (k, to_srg(spec.world))
+
+
+@pytest.mark.parametrize("name", sorted(BINDING))
+def test_best_response_through_winning_moves_from_less_knowledge_to_more(name):
+    """As above, every knowledge of the hand-made binding worlds, the ones that know less
+    first."""
+    spec = parse(BINDING[name], name)
+    explicit, dist = ExplicitEngine(spec), SearchEngine(spec).dist
+    every = itertools.product(*[(None, *range(len(f.domain))) for f in spec.world.facts])
+    for k in sorted(every, key=lambda k: sum(v is not None for v in k)):
+        known, opened = dist.masks(k)
+        assert dist.best(known & ~opened) == explicit.best(k)[0], k
 
 
 @settings(max_examples=3000, **SETTINGS)

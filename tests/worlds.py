@@ -353,6 +353,21 @@ edge r2 -> s cost 1
 edge s -> goal cost 7
 task "F a"
 """,
+    # Entering the room wins for knowing d1 (seen from the hall), but the play leaves by d2,
+    # seen only inside: a play found with d1 open says nothing of B once d1 is known closed.
+    "exit_seen_elsewhere": """
+region s
+region hall, room, side
+region goal : a
+start s
+edge s <-> hall cost 3
+edge s -> room cost 1
+door d1 : room -> side cost 1 seen at hall
+edge side -> goal cost 1
+door d2 : room -> goal cost 1
+edge s -> goal cost 10
+task "F a"
+""",
 }
 
 

@@ -24,6 +24,7 @@ With them, for a vertex v = (x, q, K) of the regret game, d_opt - B(K) <= V(v) <
 from __future__ import annotations
 
 import heapq
+import itertools
 from array import array
 from functools import lru_cache
 
@@ -95,11 +96,13 @@ class Distances:
         self._graphs: dict[int, object] = {}   # usable atoms -> distances (rows, or A*'s memo)
         far = sum(w for edges in self.out for _, w, _ in edges) * nq + 1
         self.far = far if far < 2**31 else None  # no distance reaches it: a row's INF
+        self.unreached = self.far or INF
         everything, _ = self._backward(self.all_atoms)    # A*'s heuristic
         plain, _ = self._backward(0)
         self.heuristic, self.plain = everything, plain
         self.binding = any(d < INF and plain[s] == INF for s, d in enumerate(everything))
         self._worlds: dict[int, int] = {}  # closed -> the atoms B's play left possible
+        self._plays: list[tuple[int, float, int]] = []  # (closed, B, doors relied on)
         self.region = None  # W (``winning.py``), where patterns may bind
 
     def _atoms_of(self, f: int, values) -> int:
@@ -163,10 +166,16 @@ class Distances:
         closing refinement follows optimistic paths state by state: on 9x9 with 64 doors, seed
         3, 25 M such steps; side by side, the search took 164 s looking each one up, 103 s
         so.)"""
+        return self._column(usable, 1)
+
+    def _row(self, usable: int):
+        """The distance at every state, as ``_next``; below ``self.unreached`` where finite."""
+        return self._column(usable, 0)
+
+    def _column(self, usable: int, i: int):
         if len(self.back) <= WHOLE_GRAPH:
-            entry = self._graphs.get(usable)
-            return (entry or self._whole(usable))[1]
-        return _Steps(self, usable)
+            return (self._graphs.get(usable) or self._whole(usable))[i]
+        return _Column(self, usable, i)
 
     def blocking(self, known: int, closed: int, s: int) -> int:
         """The atoms known false in a refinement of K that shuts each gated passage of the
@@ -355,8 +364,8 @@ class Distances:
                 return possible,
             return (possible & ~(owner[gate.bit_length() - 1] & ~gate),) if possible & gate else ()
 
-        d, possible = self._cheapest_play(closed, [(self.start, usable)], narrow)
-        self._worlds[closed] = possible or 0
+        d, play = self._cheapest_play(closed, [(self.start, usable)], narrow, True)
+        self._worlds[closed] = play[-1][1] if play else 0
         return d
 
     def _cooperative(self, closed: int) -> float:
@@ -364,7 +373,15 @@ class Distances:
         wins iff the target's sure-edge distance is finite when every newly seen door is
         closed (the environment's worst answer). Only the doors seen open matter (for moves
         and for winning), so they are the state's knowledge; an A* with d_opt(K), the same
-        play without the restriction, as its consistent heuristic."""
+        play without the restriction, as its consistent heuristic.
+
+        A play found for K also answers every K' that closes more doors, none of them one the
+        play relies on (passes, or needs for a sure path where it checks a move wins): it is a
+        play in T_opt(K') too, and B(K') >= B(K) as K' refines K. So B(K') = B(K) without a
+        search (corridor rooms 32 / 48: 3491 of the search's first 3753 B's)."""
+        for known_closed, b, relied in self._plays:
+            if not known_closed & ~closed and not closed & relied:
+                return b
         seen, plain = self.seen, self.plain
         opened0 = seen[self.x0] & ~closed
         if self.pessimistic(opened0, self.start) == INF:
@@ -377,7 +394,24 @@ class Distances:
                 return opened | (seen[t] & ~closed),
             return ()
 
-        return self._cheapest_play(closed, [(self.start, opened0)], move)[0]
+        b, play = self._cheapest_play(closed, [(self.start, opened0)], move, True)
+        if play is not None:
+            self._plays.append((closed, b, self._relied(play)))
+        return b
+
+    def _relied(self, play: list) -> int:
+        """The doors a cooperative play passes, or needs on the sure path from a state where
+        it checked the move into it wins (a state with a plain path needs none)."""
+        nq, doors = self.nq, 0
+        for (s, opened), (u, _) in zip(play, play[1:]):
+            doors |= self.gate(s, u // nq)
+            if self.plain[u] == INF:        # the check knew what the robot knew before it
+                following = self._next(opened)
+                while u % nq not in self.accepting:
+                    t = following[u]
+                    doors |= self.gate(u, t)
+                    u = t * nq + self.step[u % nq][t]
+        return doors
 
     def _winning_play(self, closed: int) -> float:
         """B(K) where patterns may bind: the cheapest play from the start through winning moves
@@ -399,32 +433,47 @@ class Distances:
         firsts = [(s, (k, o)) for s, k, o in self.outcomes(self.seen[self.x0], 0, 0, self.start)
                   if not o & ~allowed and (s, k, o) in region]
         d, play = self._cheapest_play(closed, firsts, move)
-        self._worlds[closed] = 0 if play is None else allowed & ~(play[0] & ~play[1])
+        if play is None:
+            self._worlds[closed] = 0
+        else:
+            known, opened = play[-1][1]
+            self._worlds[closed] = allowed & ~(known & ~opened)
         return d
 
-    def _cheapest_play(self, closed: int, firsts: list, move) -> tuple[float, object]:
-        """(cost, state at the end, or None) of the cheapest play to acceptance over (product
-        state, a state of the play) from ``firsts``, an A* with d_opt(K) as its consistent
-        heuristic; ``move(state, target region, gate, target u)`` gives the states after a
-        move (none where it may not be taken)."""
-        nq = self.nq
-        heap = [(self.optimistic(closed, s), 0, s, first) for s, first in firsts]
+    def _cheapest_play(self, closed: int, firsts: list, move,
+                       monotone: bool = False) -> tuple[float, object]:
+        """(cost, the play as (product state, state of the play) pairs, or None) of the
+        cheapest play to acceptance from ``firsts``, an A* with d_opt(K) as its consistent
+        heuristic, ties going deeper first; ``move(state, target region, gate, target u)``
+        gives the states after a move (none where it may not be taken). ``monotone``: a play
+        state that is a mask with more atoms allows every move a subset allows, so a state
+        settled at s prunes every later one at s with a subset of its atoms (each later one
+        costs at least as much: same heuristic; corridor rooms 32 / 48: B 1.4x faster)."""
+        nq, h, far = self.nq, self._row(self.all_atoms & ~closed), self.unreached
+        pushed = itertools.count()      # a parent is never compared
+        heap = [(h[s], 0, s, first, next(pushed), None) for s, first in firsts if h[s] < far]
         heapq.heapify(heap)
-        settled = set()
+        settled: dict[int, list] = {}
+        parent: dict[tuple, object] = {}
         while heap:
-            _, d, s, mask = heapq.heappop(heap)
-            if (s, mask) in settled:
+            _, d, s, mask, _, before = heapq.heappop(heap)
+            d, at = -d, settled.setdefault(s, [])
+            if mask in at or monotone and any(m | mask == m for m in at):
                 continue
-            settled.add((s, mask))
+            at.append(mask)
+            parent[s, mask] = before
             x, q = divmod(s, nq)
             if q in self.accepting:
-                return d, mask
+                play = [(s, mask)]
+                while parent[play[-1]] is not None:
+                    play.append(parent[play[-1]])
+                return d, play[::-1]
             for t, w, gate in self.out[x]:
                 u = t * nq + self.step[q][t]
-                for after in move(mask, t, gate, u):
-                    h = self.optimistic(closed, u)
-                    if h < INF:
-                        heapq.heappush(heap, (d + w + h, d + w, u, after))
+                if h[u] < far:
+                    for after in move(mask, t, gate, u):
+                        heapq.heappush(heap, (d + w + h[u], -d - w, u, after, next(pushed),
+                                              (s, mask)))
         return INF, None
 
     # ----- knowledge ---------------------------------------------------------------------
@@ -470,11 +519,11 @@ class Distances:
                      for f in range(len(self.world.facts)))
 
 
-class _Steps:
-    """The next region per state by the A* (``Distances._next`` on a large graph)."""
+class _Column:
+    """The distance (i = 0) or next region (i = 1) per state by the A*, on a large graph."""
 
-    def __init__(self, dist: Distances, usable: int):
-        self.dist, self.usable = dist, usable
+    def __init__(self, dist: Distances, usable: int, i: int):
+        self.dist, self.usable, self.i = dist, usable, i
 
-    def __getitem__(self, s: int) -> int:
-        return self.dist._at(self.usable, s)[1]
+    def __getitem__(self, s: int):
+        return self.dist._at(self.usable, s)[self.i]
