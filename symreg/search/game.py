@@ -40,7 +40,7 @@ class Game:
         self.hi: dict[Key, float] = {}
         self.move: dict[Key, int] = {}     # the move proving ``hi``, where it beats the plan
         self.path: dict[Key, float] = {}   # the vertices being tested, with their thresholds
-        self.probed: set[Key] = set()
+        self.probed: dict[Key, int] = {}   # the gates shut so far (-1: every one)
         self.probe = not self.cost_game and not dist.binding
         self.checkpoint, self.budget = checkpoint, budget
         self.tests = 0
@@ -98,7 +98,7 @@ class Game:
             self.hi[key] = hi
         return hi
 
-    def _closing(self, key: Key) -> float:
+    def _closing(self, key: Key, b: float) -> float:
         """L again, before a vertex is expanded, in refinements K' of K that shut the unknown
         gates of the optimistic path (``Distances.blocking``), then those of the optimistic
         path of K', until it has none, and gives the best bound: any K' gives
@@ -107,18 +107,23 @@ class Game:
         49 doors: 149 k against 198 k); shutting until none is left saves more where the
         regret is high (9x9 with 64 doors, seed 3, regret 29: 4 M tests and 212 s, 2.4 M after
         two paths, 174 k and 45 s at the end) and can cost more in distances than it saves where
-        it is not (8x8 seed 2: 4.5 s against 2.7 s). Not where B needs the winning-move
-        restriction: there each B is a search of its own (corridor rooms 16 / 24: 2.1 s
-        against 1.6 s)."""
+        it is not (8x8 seed 2: 4.5 s against 2.7 s). Lazily: it stops once the bound refutes
+        ``b`` and goes on from the gates shut so far when a later test needs more (9x9 seed 3,
+        side by side: 78 s to the end, 60 s so; 1.30 M distance rows, 1.04 M so). Not where B needs
+        the winning-move restriction: there each B is a search of its own (corridor rooms
+        16 / 24: 2.1 s against 1.6 s)."""
         s, known, opened = key
         d, closed = self.dist, known & ~opened
-        best, shut = -INF, 0
-        while True:
+        best, shut = self.lo[key], self.probed.get(key, 0)
+        while best <= b:
             more = d.blocking(known | shut, closed | shut, s)
             if not more:
+                self.probed[key] = -1
                 return best
             shut |= more
             best = max(best, d.optimistic(closed | shut, s) - self.payoff(closed | shut))
+        self.probed[key] = shut
+        return best
 
     # ----- the search --------------------------------------------------------------------
     def value(self, roots: list[Key], progress=None) -> float:
@@ -147,9 +152,8 @@ class Game:
         lo = self.lo[key]               # (INF if U found the vertex losing)
         if lo > b:
             return lo, True
-        if self.probe and key not in self.probed:
-            self.probed.add(key)
-            lo = self.lo[key] = max(lo, self._closing(key))
+        if self.probe and self.probed.get(key, 0) >= 0:
+            lo = self.lo[key] = max(lo, self._closing(key, b))
             if lo > b:
                 return lo, True
         outer = self.path.get(key)
