@@ -181,19 +181,20 @@ class Distances:
         """The atoms known false in a refinement of K that shuts each gated passage of the
         optimistic path from s whose fact K does not know: the door closed, the pattern at its
         lowest value without the passage."""
-        extra, nq, usable = 0, self.nq, self.all_atoms & ~closed
-        following = self._next(usable)
-        while s % nq not in self.accepting:
-            t = following[s]
+        extra, nq, gates, step, owner = 0, self.nq, self.gates, self.step, self.owner
+        following, accepting = self._next(self.all_atoms & ~closed), self.accepting
+        x, q = divmod(s, nq)
+        while q not in accepting:
+            t = following[x * nq + q]
             if t < 0:
                 break
-            q, gate = s % nq, self.gate(s, t)
+            gate = gates[x][t]
             if gate:
-                atoms = self.owner[gate.bit_length() - 1]
+                atoms = owner[gate.bit_length() - 1]
                 if not (known | extra) & atoms:
                     keep = atoms & ~gate
                     extra |= atoms & ~(keep & -keep)
-            s = t * nq + self.step[q][t]
+            x, q = t, step[q][t]
         return extra
 
     def _from_start(self, closed: int) -> float:
@@ -229,7 +230,7 @@ class Distances:
         if chain[-1] not in self._graphs:
             self._graphs[0] = self._rows(*self._backward(0))
         dist, nxt = self._graphs[chain.pop()]
-        nq, back = self.nq, self.back
+        nq, back, pop, push = self.nq, self.back, heapq.heappop, heapq.heappush
         while chain:
             mask = chain.pop()
             atom = (mask & -mask).bit_length() - 1
@@ -243,13 +244,14 @@ class Distances:
                 heap = [(d, p) for d, p, _ in heap]
                 heapq.heapify(heap)
             while heap:
-                d, u = heapq.heappop(heap)
+                d, u = pop(heap)
                 if d > dist[u]:
                     continue
+                region = u // nq
                 for p, w, gate in back[u]:
                     if d + w < dist[p] and (not gate or mask & gate):
-                        dist[p], nxt[p] = d + w, u // nq
-                        heapq.heappush(heap, (d + w, p))
+                        dist[p], nxt[p] = d + w, region
+                        push(heap, (d + w, p))
             self.searches += 1
             self._graphs[mask] = (dist, nxt)
         return dist, nxt
