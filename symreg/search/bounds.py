@@ -102,7 +102,7 @@ class Distances:
         self.heuristic, self.plain = everything, plain
         self.binding = any(d < INF and plain[s] == INF for s, d in enumerate(everything))
         self._worlds: dict[int, int] = {}  # closed -> the atoms B's play left possible
-        self._plays: list[tuple[int, float, int]] = []  # (closed, B, doors relied on)
+        self._plays: dict[tuple[int, float], list] = {}  # (doors relied on, B) -> closed
         self.region = None  # W (``winning.py``), where patterns may bind
 
     def _atoms_of(self, f: int, values) -> int:
@@ -380,9 +380,11 @@ class Distances:
         A play found for K also answers every K' that closes more doors, none of them one the
         play relies on (passes, or needs for a sure path where it checks a move wins): it is a
         play in T_opt(K') too, and B(K') >= B(K) as K' refines K. So B(K') = B(K) without a
-        search (corridor rooms 32 / 48: 3491 of the search's first 3753 B's)."""
-        for known_closed, b, relied in self._plays:
-            if not known_closed & ~closed and not closed & relied:
+        search (corridor rooms 32 / 48: 3491 of the search's first 3753 B's). The plays are
+        kept per doors relied on: few routes serve many knowledges (corridor rooms 16 / 24:
+        1958 plays, 168 routes)."""
+        for (relied, b), coarser in self._plays.items():
+            if not closed & relied and any(not c & ~closed for c in coarser):
                 return b
         seen, plain = self.seen, self.plain
         opened0 = seen[self.x0] & ~closed
@@ -398,7 +400,7 @@ class Distances:
 
         b, play = self._cheapest_play(closed, [(self.start, opened0)], move, True)
         if play is not None:
-            self._plays.append((closed, b, self._relied(play)))
+            self._plays.setdefault((self._relied(play), b), []).append(closed)
         return b
 
     def _relied(self, play: list) -> int:
