@@ -109,9 +109,9 @@ class Game:
         two paths, 174 k and 45 s at the end) and can cost more in distances than it saves where
         it is not (8x8 seed 2: 4.5 s against 2.7 s). Lazily: it stops once the bound refutes
         ``b`` and goes on from the gates shut so far when a later test needs more (9x9 seed 3,
-        side by side: 78 s to the end, 60 s so; 1.30 M distance rows, 1.04 M so). Not where B needs
-        the winning-move restriction: there each B is a search of its own (corridor rooms
-        16 / 24: 2.1 s against 1.6 s)."""
+        side by side: 78 s to the end, 60 s so; 1.30 M distance rows, 1.04 M so). Not where B
+        needs the winning-move restriction: there each B is a search of its own (corridor rooms
+        16 / 24, B's plays reused: 8.0 s against 4.3 s)."""
         s, known, opened = key
         d, closed = self.dist, known & ~opened
         best, shut = self.lo[key], self.probed.get(key, 0)
