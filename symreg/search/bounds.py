@@ -380,8 +380,8 @@ class Distances:
         A play found for K also answers every K' that closes more doors, none of them one the
         play relies on (passes, or needs for a sure path where it checks a move wins): it is a
         play in T_opt(K') too, and B(K') >= B(K) as K' refines K. So B(K') = B(K) without a
-        search (corridor rooms 32 / 48: 3491 of the search's first 3753 B's). The plays are
-        kept per doors relied on: few routes serve many knowledges (corridor rooms 16 / 24:
+        search (corridor rooms 32 / 48, seed 1: 3491 of the search's first 3753 B's). The plays
+        are kept per doors relied on: few routes serve many knowledges (corridor rooms 16 / 24:
         1958 plays, 168 routes)."""
         for (relied, b), coarser in self._plays.items():
             if not closed & relied and any(not c & ~closed for c in coarser):
