@@ -16,6 +16,7 @@ from .arena import SymbolicArena
 from .backend import Backend
 from .best import best_response
 from .encoding import Encoding
+from .envelope import envelope
 from .evaluate import evaluate
 from .layers import attaining, attractor, extract, value_layers
 from .paper import algorithm1
@@ -48,8 +49,13 @@ class SymbolicEngine:
     name = "symbolic"
 
     def __init__(self, spec: Spec, backend: str = "cudd", progress: Progress = SILENT,
-                 max_memory: Optional[int] = None, reorder: bool = False):
+                 max_memory: Optional[int] = None, reorder: bool = False,
+                 envelope: bool = True):
+        """``envelope``: restrict the regret and cost layers to the vertices an optimal
+        strategy may visit (``symbolic.envelope``) where the bounds hold; off, they span the
+        whole arena (the tests compare both)."""
         t0 = time.perf_counter()
+        self.use_envelope = envelope
         self.spec, self.world, self.dfa = spec, spec.world, spec.automaton
         self.bdd = Backend(backend, max_memory=max_memory, reorder=reorder)
         self.progress = progress
@@ -115,15 +121,22 @@ class SymbolicEngine:
             terminal, values = (self.regret_terminal() if method == "exact"
                                 else self._cost_terminal())
             with phase:
-                layers = value_layers(self.arena, terminal, values, stop=self.initial,
-                                      progress=layer)
+                inside = (envelope(self.arena, self.best, regret=method == "exact")
+                          if self.use_envelope else None)
+                if inside is None:
+                    moves, within = self.arena.moves, terminal
+                else:
+                    moves = {w: m & inside for w, m in self.arena.moves.items()}
+                    within = lambda c: terminal(c) & inside  # noqa: E731
+                layers = value_layers(self.arena, within, values, moves=moves,
+                                      stop=self.initial, progress=layer)
             # the worst-case method's value is the worst case: its least worst-case attaining
             # strategy has the same layers and ranks, so it is the canonical one (the explicit
             # engine computes it in full, and the tests compare)
             canonical = tie_break == "none" or tie_break == method == "worst-case"
             relation = (extract(self.arena, layers) if canonical
                         else self._tie_broken(layers, tie_break))
-            return relation, None, {"layers": len(layers.values)}
+            return relation, None, {"layers": len(layers.values), "envelope": inside is not None}
         if method == "optimistic":
             terminal, values = self._cost_terminal()
             moves = self.arena.optimistic_moves

@@ -20,6 +20,7 @@ Two exact ways, and the engine says which one it used (``b_method``):
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Optional
 
 from ..progress import SILENT, Progress
 from .arena import SymbolicArena
@@ -30,6 +31,7 @@ from .layers import Layers, forward_layers, value_layers
 class BestResponse:
     layers: Layers          # over knowledge variables only
     method: str
+    optimistic: Optional[Layers] = None  # door worlds: d_opt(x, q, K) in T_opt(K), over (x, q, K)
 
     def at(self, b):
         return self.layers.at(b)
@@ -49,27 +51,33 @@ def best_response(arena: SymbolicArena, winning, initial, start,
     enc, bdd = arena.enc, arena.enc.bdd
     assert bdd.support(winning) | bdd.support(initial) <= arena.current_vars
     assert bdd.support(start) <= set(enc.layout.x + enc.layout.q)
-    result = None
+    result, optimistic = None, None
     if all(f.kind == "door" for f in enc.world.facts):
         with progress.phase("B(K): lower bound, distances with unknown doors open"):
-            fast = _fixed_world(arena, arena.optimistic_moves, start, progress.layer)
+            optimistic = _distances(arena, arena.optimistic_moves, progress.layer)
+            fast = _at_start(arena, optimistic, start)
         with progress.phase("B(K): upper bound, distances through moves that win"):
-            up = _fixed_world(arena, _winning_where_standing(arena, winning), start,
-                              progress.layer)
+            up = _at_start(arena, _distances(arena, _winning_where_standing(arena, winning),
+                                             progress.layer), start)
         if fast.values == up.values and all(a == b for a, b in zip(fast.sets, up.sets)):
-            result = BestResponse(fast, "fact3")
+            result = BestResponse(fast, "fact3", optimistic)
     if result is None:
         with progress.phase("B(K): forward layers over the knowledge gathered"):
-            result = BestResponse(_forward(arena, winning, initial, progress.layer), "forward")
+            result = BestResponse(_forward(arena, winning, initial, progress.layer), "forward",
+                                  optimistic)
     assert all(bdd.support(u) <= set(enc.knowledge_vars) for u in result.layers.sets)
     return result
 
 
-def _fixed_world(arena: SymbolicArena, moves, start, progress=None) -> Layers:
-    """Shortest distance from the start to acceptance with K a static parameter."""
-    enc = arena.enc
-    dist = value_layers(arena, lambda c: enc.accepting, [0], reveal="none", moves=moves,
+def _distances(arena: SymbolicArena, moves, progress=None) -> Layers:
+    """The shortest distance to acceptance from every (x, q, K), with K a static parameter."""
+    return value_layers(arena, lambda c: arena.enc.accepting, [0], reveal="none", moves=moves,
                         progress=progress)
+
+
+def _at_start(arena: SymbolicArena, dist: Layers, start) -> Layers:
+    """The distances from the start, over K alone."""
+    enc = arena.enc
     over_k = Layers(false=enc.bdd.false)
     previous = enc.bdd.false
     for c, d in zip(dist.values, dist.sets):

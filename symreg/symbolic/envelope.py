@@ -1,0 +1,93 @@
+"""The envelope: the vertices an optimal strategy may visit, found from bounds before any value
+layer is built (docs/design.md, "The envelope"). Door worlds only, where the bounds hold.
+
+An optimal strategy that reaches v = (x, q, K) with cost g has g + V(v) <= V(start): every
+continuation from v is the end of one of its plays. Three bounds turn that into a set computed
+without a forward image over the knowledge (which explodes: the knowledge gathered along every
+path):
+
+- g >= g0(x, q), the distance from the start with every door open;
+- V(v) >= d_opt(v) - B(K) (regret; d_opt(v) for the worst case): no play is shorter in T_opt(K),
+  and a play there ends knowing K_end with T_opt(K_end) = T_opt(K), so B(K_end) = B(K);
+- V(start) <= U = d_plain - min B(K0) (d_plain for the worst case): the plan over the passages no
+  door gates costs d_plain in every world, and B only grows along a play.
+
+So P = {v : g0(x, q) + d_opt(v) <= U + B(K)} holds every vertex of every optimal strategy. The
+layers restricted to P are the exact values at those vertices (elsewhere in P an upper bound),
+and the moves that attain them there are the same, so the extracted strategy is too.
+"""
+
+from __future__ import annotations
+
+import bisect
+import heapq
+from typing import Callable, Optional
+
+from ..automaton import TaskAutomaton
+from ..model import Edge, World
+from .arena import SymbolicArena
+from .best import BestResponse
+
+
+def envelope(arena: SymbolicArena, best: BestResponse, regret: bool) -> Optional[object]:
+    """P over (x, q, K) for the regret (``regret``) or the worst-case game; None where the
+    bounds do not hold (a hidden fact that is not a door)."""
+    enc, bdd = arena.enc, arena.enc.bdd
+    world, dfa = enc.world, enc.automaton
+    if best.optimistic is None:
+        return None
+    q0 = dfa.step(dfa.initial, world.labels(world.start))
+    plain = _distances(world, dfa, q0, lambda e: e not in world.gates)
+    bound = min((g for (x, q), g in plain.items() if q in dfa.accepting), default=None)
+    if bound is None:  # the world is not winnable (the engine says so before asking)
+        return None
+    levels = [(0, bdd.true)]
+    if regret:
+        bound -= min(best.value_of(enc.knowledge(k))
+                     for k in world.reveal(world.no_knowledge, world.start))
+        values, sets = best.values, best.layers.sets
+        levels = [(b, u & ~sets[i - 1] if i else u) for i, (b, u) in enumerate(zip(values, sets))]
+    near = _within(enc, _distances(world, dfa, q0, lambda e: True))
+    inside = bdd.false
+    for b, knowledge in levels:
+        for c, d in zip(best.optimistic.values, best.optimistic.sets):
+            if c > bound + b:
+                break
+            inside |= knowledge & d & near(bound + b - c)
+    return inside & enc.invariant
+
+
+def _within(enc, g0: dict) -> Callable:
+    """t -> the (x, q) whose distance from the start is at most t."""
+    steps, sets, u = [], [], enc.bdd.false
+    for (x, q), g in sorted(g0.items(), key=lambda item: item[1]):
+        u |= enc.region(x) & enc.stage(q)
+        if steps and steps[-1] == g:
+            sets[-1] = u
+        else:
+            steps.append(g)
+            sets.append(u)
+
+    def near(t):
+        i = bisect.bisect_right(steps, t)
+        return sets[i - 1] if i else enc.bdd.false
+    return near
+
+
+def _distances(world: World, dfa: TaskAutomaton, q0: int,
+               passable: Callable[[Edge], bool]) -> dict:
+    """The least cost from the start to each (x, q) over the passable edges (none out of an
+    accepting stage: the task is done there)."""
+    dist = {(world.start, q0): 0}
+    heap = [(0, world.start, q0)]
+    while heap:
+        g, x, q = heapq.heappop(heap)
+        if g > dist[(x, q)] or q in dfa.accepting:
+            continue
+        for e in world.out_edges[x]:
+            if passable(e):
+                v = (e.target, dfa.step(q, world.labels(e.target)))
+                if g + e.cost < dist.get(v, g + e.cost + 1):
+                    dist[v] = g + e.cost
+                    heapq.heappush(heap, (g + e.cost, *v))
+    return dist
