@@ -161,7 +161,7 @@ class SymbolicEngine:
         one of them: a play may leave the best outcome's value for a larger one), extracted
         like any layers (docs/design.md, "Tie-break"; ``explicit.Arena.strategy``)."""
         reveal = "all" if tie_break == "worst-case" else "some"
-        moves = attaining(self.arena, layers)
+        moves = attaining(self.arena, layers, self.initial)
         acc = self.enc.accepting
         with self.progress.phase(f"tie-break: {tie_break} cost layers"):
             costs = value_layers(self.arena, lambda c: acc, [0], reveal=reveal, moves=moves,

@@ -153,13 +153,12 @@ def extract(arena: SymbolicArena, layers: Layers, reveal: RevealMode = "all", mo
     s = bdd.false
     for i, c in enumerate(layers.values):
         before = layers.sets[i - 1] if i else bdd.false
-        good = bdd.false
+        entering = layers.ranks[i][0]
         for w in positive:
             j = bisect.bisect_right(layers.values, c - w)
-            if j:
-                good |= arena.into_target(layers.targets[j - 1], w, moves)
-        z = before | layers.ranks[i][0]
-        s |= layers.ranks[i][0] & good
+            if j:  # the entering vertices' moves first: smaller than every move into the layer
+                s |= arena.into_target(layers.targets[j - 1], w, {w: entering & moves[w]})
+        z = before | entering
         for new in layers.ranks[i][1:]:
             s |= new & arena.into(z, 0, reveal, moves)
             z |= new
@@ -168,18 +167,30 @@ def extract(arena: SymbolicArena, layers: Layers, reveal: RevealMode = "all", mo
     return s
 
 
-def attaining(arena: SymbolicArena, layers: Layers) -> dict:
+def attaining(arena: SymbolicArena, layers: Layers, initial) -> dict:
     """The moves attaining the value function of ``layers`` (a min-max game over the arena's
-    moves): Att_w = U_c (D_c - D_prev) & Move_w & every outcome in D_{c-w}, by cost w, over
-    (x, q, K, x', q'). Zero-cost moves that stay inside D_c attain too (they may loop)."""
+    moves) at the vertices they reach from ``initial``: Att_w = U_c (D_c - D_prev) & Move_w &
+    every outcome in D_{c-w}, by cost w, over (x, q, K, x', q'). Zero-cost moves that stay
+    inside D_c attain too (they may loop). Found forwards, a frontier at a time: a strategy
+    that takes them goes nowhere else, and most of the layers are elsewhere."""
     bdd = arena.enc.bdd
+    exact = [u & ~layers.sets[i - 1] if i else u for i, u in enumerate(layers.sets)]
     out = {w: bdd.false for w in arena.moves}
-    for i, c in enumerate(layers.values):
-        new = layers.sets[i] & ~layers.sets[i - 1] if i else layers.sets[i]
-        for w in arena.moves:
-            j = bisect.bisect_right(layers.values, c - w)
-            if j:
-                out[w] |= new & arena.into_target(layers.targets[j - 1], w)
+    reached = frontier = initial
+    while frontier != bdd.false:
+        step = bdd.false
+        for i, c in enumerate(layers.values):
+            here = frontier & exact[i]
+            if here == bdd.false:
+                continue
+            for w, m in arena.moves.items():
+                j = bisect.bisect_right(layers.values, c - w)
+                if j:
+                    att = arena.into_target(layers.targets[j - 1], w, {w: here & m})
+                    out[w] |= att
+                    step |= att
+        frontier = arena.post(frontier, step) & ~reached
+        reached |= frontier
     return out
 
 
