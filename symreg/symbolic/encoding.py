@@ -6,12 +6,13 @@ Variables (``'`` marks the successor copy, spelled ``_p``):
 - per hidden fact f: a ``known`` bit ``k_f`` and value bits ``v_f`` (ceil(log2 |domain|)).
   Knowledge has no primed copy: a reveal is computed in place (``EPre``), which keeps the
   relations small. Order: q q' bits, then x x' bits interleaved, then facts sorted by where
-  they are revealed (mean index of their revealing regions) so a door sits near its
-  neighbours. Domain invariant: codes below the domain sizes, and unknown => value 0.
+  they are revealed (the mean number of passages from the start to their revealing regions)
+  so a door sits near its neighbours, whatever order the world declares them in. Domain invariant: codes below the domain sizes, and unknown => value 0.
 """
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Iterable, Optional
@@ -71,6 +72,21 @@ def code(bdd: Backend, bits: Iterable[str], n: int):
     return u
 
 
+def _hops_from_start(world: World) -> dict[str, int]:
+    """The fewest passages from the start to each region (one more than the most for the
+    regions it cannot reach)."""
+    hops = {world.start: 0}
+    todo = deque([world.start])
+    while todo:
+        x = todo.popleft()
+        for e in world.out_edges[x]:
+            if e.target not in hops:
+                hops[e.target] = hops[x] + 1
+                todo.append(e.target)
+    beyond = max(hops.values()) + 1
+    return {x: hops.get(x, beyond) for x in world.region_names}
+
+
 def _bit_values(bits, n: int) -> dict[str, bool]:
     return {b: bool((n >> i) & 1) for i, b in enumerate(bits)}
 
@@ -86,7 +102,8 @@ class Encoding:
         known = tuple(f"k{i}" for i in range(len(world.facts)))
         value = tuple(tuple(f"v{i}_{j}" for j in range(_bits(len(f.domain))))
                       for i, f in enumerate(world.facts))
-        where = {f: sum(world.region_index[r] for r in fact.revealed_at) / max(1, len(fact.revealed_at))
+        hops = _hops_from_start(world)
+        where = {f: sum(hops[r] for r in fact.revealed_at) / max(1, len(fact.revealed_at))
                  for f, fact in enumerate(world.facts)}
         order: list[str] = []
         for a, b in zip(q, (v + "_p" for v in q)):
