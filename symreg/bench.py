@@ -301,6 +301,13 @@ RUN_KEY = ("family", "size", "doors", "scale", "seed", "engine", "backend", "met
            "tie_break")
 
 
+def _number(kind, text: str, where: str, column: str):
+    try:
+        return kind(text)
+    except ValueError:
+        raise SymregError(f"{where}: {column} is {text!r}, not a number") from None
+
+
 def read_csv(paths: Iterable[str | Path]) -> list[dict]:
     """Rows of CSV files written by ``write_csv`` (numbers parsed back). A run (same family,
     size, doors, seed, engine, backend, method) found in several files is taken from the last."""
@@ -310,15 +317,19 @@ def read_csv(paths: Iterable[str | Path]) -> list[dict]:
             text = Path(path).read_text()
         except OSError as error:
             raise SymregError(f"cannot read {path}: {error.strerror}") from None
-        for raw in csv.DictReader(io.StringIO(text)):
+        reader = csv.DictReader(io.StringIO(text))
+        for raw in reader:
+            where = f"{path}:{reader.line_num}"
+            if None in raw:  # the fields past the header's (files of other runs joined)
+                raise SymregError(f"{where}: the row has more fields than the header names")
             row: dict = {}
             for k, v in raw.items():
                 if v == "" or v is None:
                     row[k] = None
                 elif k in INTS:
-                    row[k] = int(v) if k != "size" or v.isdigit() else v   # movingai: a map
+                    row[k] = _number(int, v, where, k) if k != "size" or v.isdigit() else v
                 elif k in FLOATS or k.startswith("phase_"):
-                    row[k] = float(v)
+                    row[k] = _number(float, v, where, k)
                 elif k == "winnable":
                     row[k] = v == "True"
                 else:

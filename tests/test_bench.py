@@ -146,3 +146,19 @@ def test_run_lines_read_as_english():
            "peak_rss_mb": 80, "phase_encode": 0.1}
     assert describe(dict(row, regret=2, b_method="fact3")).endswith("80 MiB, regret 2, B by fact3")
     assert describe(dict(row, regret=None, b_method=None)).endswith("80 MiB, regret -")
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda lines: lines[:2] + [lines[1] + ",surplus"], r"bench\.csv:3: the row has more fields"),
+    (lambda lines: [lines[0], lines[1].replace(",1,", ",one,", 1)], r"bench\.csv:2: \w+ is 'one'"),
+], ids=["joined files", "not a number"])
+def test_a_broken_csv_is_an_error_with_its_line(tmp_path, edit, message):
+    """--from-csv on a CSV that is not one run's (e.g. files with different columns joined by
+    hand) says where, instead of a traceback."""
+    out = tmp_path / "bench.csv"
+    write_csv([run_one(TINY, timeout=60)], out)
+    broken = tmp_path / "broken" / "bench.csv"
+    broken.parent.mkdir()
+    broken.write_text("\n".join(edit(out.read_text().splitlines())) + "\n")
+    with pytest.raises(SymregError, match=message):
+        read_csv([broken])

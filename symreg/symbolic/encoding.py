@@ -7,7 +7,8 @@ Variables (``'`` marks the successor copy, spelled ``_p``):
   Knowledge has no primed copy: a reveal is computed in place (``EPre``), which keeps the
   relations small. Order: q q' bits, then x x' bits interleaved, then facts sorted by where
   they are revealed (the mean number of passages from the start to their revealing regions)
-  so a door sits near its neighbours, whatever order the world declares them in. Domain invariant: codes below the domain sizes, and unknown => value 0.
+  so a door sits near its neighbours, whatever order the world declares them in. Domain
+  invariant: codes below the domain sizes, and unknown => value 0.
 """
 
 from __future__ import annotations

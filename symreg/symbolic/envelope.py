@@ -1,5 +1,6 @@
 """The envelope: the vertices an optimal strategy may visit, found from bounds before any value
-layer is built (docs/design.md, "The envelope"). Door worlds only, where the bounds hold.
+layer is built (docs/design.md, "The symbolic algorithms"). Door worlds only, where the bounds
+hold.
 
 An optimal strategy that reaches v = (x, q, K) with cost g has g + V(v) <= V(start): every
 continuation from v is the end of one of its plays. Three bounds turn that into a set computed
