@@ -1,5 +1,7 @@
-"""The envelope (``symbolic.envelope``): every vertex an optimal strategy visits is inside it, and
-the layers restricted to it give the same values and the same strategy as the whole arena's."""
+"""Bounds that cut the symbolic sets. The envelope (``symbolic.envelope``): every vertex an
+optimal strategy visits is inside it, and the layers restricted to it give the same values and
+the same strategy as the whole arena's. The forward layers of B(K): cut where g + d_opt exceeds
+the largest upper bound of B, they give the same B."""
 
 from __future__ import annotations
 
@@ -9,11 +11,14 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from symreg.explicit import ExplicitEngine
-from symreg.generate import city
+from symreg.generate import city, rooms
 from symreg.parser import parse
 from symreg.printer import to_srg
 from symreg.symbolic import SymbolicEngine
+from symreg.symbolic.best import (_at_start, _distances, _forward, _winning_where_standing,
+                                  _worth_following)
 from symreg.symbolic.envelope import envelope
+from symreg.symbolic.layers import forward_layers
 from test_engines import outcome, reached
 from worlds import BINDING, shortcut_world, worlds
 
@@ -89,3 +94,30 @@ def test_envelope_leaves_out_part_of_a_city():
     vertices = list(ExplicitEngine(spec).arena.moves)
     inside = [v for v in vertices if engine.enc.vertex(*v) & p != engine.bdd.false]
     assert 0 < len(inside) < len(vertices)
+
+
+def test_forward_best_response_cut_by_its_upper_bound():
+    """Binding worlds (hand-made, shortcut worlds, corridor rooms), where B(K) comes from the
+    forward layers: the same B with the cut as without it, and in some of them the cut leaves
+    layers out."""
+    shorter = forward = 0
+    texts = list(BINDING.values()) + [to_srg(shortcut_world(random.Random(seed)))
+                                      for seed in range(200)]
+    texts += [to_srg(rooms(rooms=8, doors=16, seed=seed)) for seed in range(3)]
+    for text in texts:
+        engine = SymbolicEngine(parse(text, "binding.srg"))
+        best = engine.best
+        if best is None or best.method != "forward" or best.optimistic is None:
+            continue
+        forward += 1
+        arena = engine.arena
+        whole = _forward(arena, engine.winning, engine.initial)   # no cut
+        assert whole.values == best.values
+        assert all(a == b for a, b in zip(whole.sets, best.layers.sets))
+        up = _at_start(arena, _distances(arena, _winning_where_standing(arena, engine.winning)),
+                       engine.start_vertex())
+        moves = {w: arena.into(engine.winning, w, "all") for w in arena.moves}
+        seed = engine.initial & engine.winning
+        cut = forward_layers(arena, seed, moves, _worth_following(best.optimistic, up.values[-1]))
+        shorter += len(cut.values) < len(forward_layers(arena, seed, moves).values)
+    assert forward >= 5 and shorter >= 1, (forward, shorter)

@@ -14,7 +14,8 @@ Two exact ways, and the engine says which one it used (``b_method``):
 - ``forward`` (any world, patterns too, and door worlds whose bounds differ): cooperative
   forward layers over the knowledge gathered along plays through winning moves,
   F_c = {(x, q, K_u) reached with cost <= c}, then Bset_c = {K : some accepting K_u in F_c is
-  compatible with K}.
+  compatible with K}. In door worlds a vertex reached with cost c is kept only where
+  c + d_opt <= the largest upper bound B_up: no play through it attains a B(K).
 """
 
 from __future__ import annotations
@@ -51,7 +52,7 @@ def best_response(arena: SymbolicArena, winning, initial, start,
     enc, bdd = arena.enc, arena.enc.bdd
     assert bdd.support(winning) | bdd.support(initial) <= arena.current_vars
     assert bdd.support(start) <= set(enc.layout.x + enc.layout.q)
-    result, optimistic = None, None
+    result, optimistic, inside = None, None, None
     if all(f.kind == "door" for f in enc.world.facts):
         with progress.phase("B(K): lower bound, distances with unknown doors open"):
             optimistic = _distances(arena, arena.optimistic_moves, progress.layer)
@@ -61,10 +62,12 @@ def best_response(arena: SymbolicArena, winning, initial, start,
                                              progress.layer), start)
         if fast.values == up.values and all(a == b for a, b in zip(fast.sets, up.sets)):
             result = BestResponse(fast, "fact3", optimistic)
+        elif up.final == enc.invariant_knowledge:   # every B(K) <= max up
+            inside = _worth_following(optimistic, up.values[-1])
     if result is None:
         with progress.phase("B(K): forward layers over the knowledge gathered"):
-            result = BestResponse(_forward(arena, winning, initial, progress.layer), "forward",
-                                  optimistic)
+            result = BestResponse(_forward(arena, winning, initial, inside, progress.layer),
+                                  "forward", optimistic)
     assert all(bdd.support(u) <= set(enc.knowledge_vars) for u in result.layers.sets)
     return result
 
@@ -118,11 +121,18 @@ def _winning_where_standing(arena: SymbolicArena, winning) -> dict:
     return result
 
 
-def _forward(arena: SymbolicArena, winning, initial, progress=None) -> Layers:
+def _worth_following(optimistic: Layers, bound):
+    """c -> the vertices a play that has cost c may pass on its way to a B(K) <= ``bound``:
+    g + d_opt(v) <= B(K), since the rest of the play is a path of a world compatible with the
+    knowledge at v, whose passages T_opt of that knowledge has."""
+    return lambda c: optimistic.at(bound - c)
+
+
+def _forward(arena: SymbolicArena, winning, initial, inside=None, progress=None) -> Layers:
     enc, bdd = arena.enc, arena.enc.bdd
     moves = {w: arena.into(winning, w, "all") for w in arena.moves}  # winning moves only
     seed = initial & winning
-    reached = forward_layers(arena, seed, moves, progress)
+    reached = forward_layers(arena, seed, moves, inside, progress)
     result = Layers(false=bdd.false)
     previous = bdd.false
     for c, f in zip(reached.values, reached.sets):

@@ -73,22 +73,26 @@ def value_layers(arena: SymbolicArena, terminal: Callable, terminal_values: list
     return layers
 
 
-def forward_layers(arena: SymbolicArena, seed, moves, progress=None) -> Layers:
+def forward_layers(arena: SymbolicArena, seed, moves, inside=None, progress=None) -> Layers:
     """Forward: F_c = {vertices some play from ``seed`` through ``moves`` reaches with cost
     <= c}, the environment revealing cooperatively (``arena.post``: any valid value of a fact
-    seen on arrival), F_c = mu Z. F_prev | seed | U_{w>0} Post_w(F_{c-w}) | Post_0(Z)."""
+    seen on arrival), F_c = mu Z. F_prev | seed | U_{w>0} Post_w(F_{c-w}) | Post_0(Z).
+    ``inside(c)``, where given, keeps of what cost c reaches only the vertices in it
+    (decreasing in c): the layers stop where it is empty."""
     _assert_support(arena, [seed], arena.current_vars)
     layers = _layered(arena, moves, lambda c: seed, [0], seen=lambda z: z,
-                      step=lambda z, w: arena.post(z, moves[w]), progress=progress)
+                      step=lambda z, w: arena.post(z, moves[w]), inside=inside,
+                      progress=progress)
     _assert_support(arena, [layers.final], arena.current_vars)
     return layers
 
 
 def _layered(arena: SymbolicArena, moves, terminal: Callable, terminal_values: list,
-             seen: Callable, step: Callable, stop=None, progress=None) -> Layers:
+             seen: Callable, step: Callable, stop=None, inside=None, progress=None) -> Layers:
     """The layering both directions share: ``step(seen(D), w)`` is what a cost-w move adds
-    from layer D. Only values where something can change are visited: the terminal values,
-    then c + w for each value c that added vertices and each positive edge cost w."""
+    from layer D, kept only ``inside(c)`` where given. Only values where something can change
+    are visited: the terminal values, then c + w for each value c that added vertices and
+    each positive edge cost w."""
     bdd = arena.enc.bdd
     positive = [w for w in sorted(moves) if w > 0]
     layers = Layers(false=bdd.false)
@@ -100,14 +104,18 @@ def _layered(arena: SymbolicArena, moves, terminal: Callable, terminal_values: l
         if c in done:
             continue
         done.add(c)
-        z = d | terminal(c)
+        keep = bdd.true if inside is None else inside(c)
+        if keep == bdd.false:
+            break
+        z = terminal(c)
         for w in positive:
             i = bisect.bisect_right(layers.values, c - w)
             if i:
                 z |= step(layers.targets[i - 1], w)
+        z = d | (z & keep)
         ranks = [z & ~d]
         if 0 in moves:
-            z, added = least_fixpoint(z, lambda u: step(seen(u), 0))
+            z, added = least_fixpoint(z, lambda u: step(seen(u), 0) & keep)
             ranks += added[1:]
         if z == d:
             continue
