@@ -87,8 +87,8 @@ def _distances(world: World, dfa: TaskAutomaton, q0: int,
             continue
         for e in world.out_edges[x]:
             if passable(e):
-                v = (e.target, dfa.step(q, world.labels(e.target)))
-                if g + e.cost < dist.get(v, g + e.cost + 1):
-                    dist[v] = g + e.cost
-                    heapq.heappush(heap, (g + e.cost, *v))
+                v, h = (e.target, dfa.step(q, world.labels(e.target))), g + e.cost
+                if v not in dist or h < dist[v]:
+                    dist[v] = h
+                    heapq.heappush(heap, (h, *v))
     return dist
