@@ -11,13 +11,12 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from symreg.explicit import ExplicitEngine
-from symreg.generate import city, rooms
+from symreg.generate import city, patterns, rooms
 from symreg.parser import parse
 from symreg.printer import to_srg
 from symreg.symbolic import SymbolicEngine
-from symreg.symbolic.best import (_at_start, _distances, _forward, _winning_where_standing,
-                                  _worth_following)
-from symreg.symbolic.envelope import envelope
+from symreg.symbolic.best import _forward, _worth_following
+from symreg.symbolic.envelope import envelope, plain_distance
 from symreg.symbolic.layers import forward_layers
 from test_engines import outcome, reached
 from worlds import BINDING, shortcut_world, worlds
@@ -81,7 +80,7 @@ successors c : {b} | {a}
 task "F goal"
 """
     engine = SymbolicEngine(parse(text, "pattern.srg"))
-    assert engine.best.optimistic is None
+    assert envelope(engine.arena, engine.best, regret=True) is None
     assert engine.solve("exact").stats["envelope"] is False
 
 
@@ -97,27 +96,28 @@ def test_envelope_leaves_out_part_of_a_city():
 
 
 def test_forward_best_response_cut_by_its_upper_bound():
-    """Binding worlds (hand-made, shortcut worlds, corridor rooms), where B(K) comes from the
-    forward layers: the same B with the cut as without it, and in some of them the cut leaves
-    layers out."""
-    shorter = forward = 0
+    """Worlds where B(K) comes from the forward layers (hand-made binding worlds, shortcut
+    worlds, corridor rooms, random worlds with successor patterns): the same B with the cut as
+    without it, and in some of them the cut leaves layers out."""
     texts = list(BINDING.values()) + [to_srg(shortcut_world(random.Random(seed)))
                                       for seed in range(200)]
     texts += [to_srg(rooms(rooms=8, doors=16, seed=seed)) for seed in range(3)]
+    texts += [to_srg(patterns(size=4, k=6, seed=seed)) for seed in range(3)]
+    shorter, kinds = 0, set()
     for text in texts:
         engine = SymbolicEngine(parse(text, "binding.srg"))
         best = engine.best
-        if best is None or best.method != "forward" or best.optimistic is None:
+        if best is None or best.method != "forward":
             continue
-        forward += 1
+        kinds |= {f.kind for f in engine.world.facts}
         arena = engine.arena
         whole = _forward(arena, engine.winning, engine.initial)   # no cut
         assert whole.values == best.values
         assert all(a == b for a, b in zip(whole.sets, best.layers.sets))
-        up = _at_start(arena, _distances(arena, _winning_where_standing(arena, engine.winning)),
-                       engine.start_vertex())
         moves = {w: arena.into(engine.winning, w, "all") for w in arena.moves}
         seed = engine.initial & engine.winning
-        cut = forward_layers(arena, seed, moves, _worth_following(best.optimistic, up.values[-1]))
-        shorter += len(cut.values) < len(forward_layers(arena, seed, moves).values)
-    assert forward >= 5 and shorter >= 1, (forward, shorter)
+        bound = plain_distance(engine.world, engine.dfa)
+        if bound is not None:   # no plan over ungated passages: no cut
+            cut = forward_layers(arena, seed, moves, _worth_following(best.optimistic, bound))
+            shorter += len(cut.values) < len(forward_layers(arena, seed, moves).values)
+    assert kinds == {"door", "pattern"} and shorter >= 3, (kinds, shorter)

@@ -14,17 +14,17 @@ Two exact ways, and the engine says which one it used (``b_method``):
 - ``forward`` (any world, patterns too, and door worlds whose bounds differ): cooperative
   forward layers over the knowledge gathered along plays through winning moves,
   F_c = {(x, q, K_u) reached with cost <= c}, then Bset_c = {K : some accepting K_u in F_c is
-  compatible with K}. In door worlds a vertex reached with cost c is kept only where
-  c + d_opt <= the largest upper bound B_up: no play through it attains a B(K).
+  compatible with K}. A vertex reached with cost c is kept only where c + d_opt is at most an
+  upper bound of every B(K) (the plan over ungated passages; in door worlds also the largest
+  B_up): no play through it attains a B(K).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
-
 from ..progress import SILENT, Progress
 from .arena import SymbolicArena
+from .envelope import plain_distance
 from .layers import Layers, forward_layers, value_layers
 
 
@@ -32,7 +32,7 @@ from .layers import Layers, forward_layers, value_layers
 class BestResponse:
     layers: Layers          # over knowledge variables only
     method: str
-    optimistic: Optional[Layers] = None  # door worlds: d_opt(x, q, K) in T_opt(K), over (x, q, K)
+    optimistic: Layers  # d_opt(x, q, K) over the passages some completion of K has
 
     def at(self, b):
         return self.layers.at(b)
@@ -52,19 +52,21 @@ def best_response(arena: SymbolicArena, winning, initial, start,
     enc, bdd = arena.enc, arena.enc.bdd
     assert bdd.support(winning) | bdd.support(initial) <= arena.current_vars
     assert bdd.support(start) <= set(enc.layout.x + enc.layout.q)
-    result, optimistic, inside = None, None, None
+    result = None
+    with progress.phase("B(K): lower bound, distances with unknown facts favourable"):
+        optimistic = _distances(arena, arena.optimistic_moves, progress.layer)
+    bound = plain_distance(enc.world, enc.automaton)   # every B(K) is at most that
     if all(f.kind == "door" for f in enc.world.facts):
-        with progress.phase("B(K): lower bound, distances with unknown doors open"):
-            optimistic = _distances(arena, arena.optimistic_moves, progress.layer)
-            fast = _at_start(arena, optimistic, start)
+        fast = _at_start(arena, optimistic, start)
         with progress.phase("B(K): upper bound, distances through moves that win"):
             up = _at_start(arena, _distances(arena, _winning_where_standing(arena, winning),
                                              progress.layer), start)
         if fast.values == up.values and all(a == b for a, b in zip(fast.sets, up.sets)):
             result = BestResponse(fast, "fact3", optimistic)
-        elif up.final == enc.invariant_knowledge:   # every B(K) <= max up
-            inside = _worth_following(optimistic, up.values[-1])
+        elif up.final == enc.invariant_knowledge:   # and at most the largest B_up
+            bound = min(bound, up.values[-1])
     if result is None:
+        inside = None if bound is None else _worth_following(optimistic, bound)
         with progress.phase("B(K): forward layers over the knowledge gathered"):
             result = BestResponse(_forward(arena, winning, initial, inside, progress.layer),
                                   "forward", optimistic)
@@ -124,7 +126,7 @@ def _winning_where_standing(arena: SymbolicArena, winning) -> dict:
 def _worth_following(optimistic: Layers, bound):
     """c -> the vertices a play that has cost c may pass on its way to a B(K) <= ``bound``:
     g + d_opt(v) <= B(K), since the rest of the play is a path of a world compatible with the
-    knowledge at v, whose passages T_opt of that knowledge has."""
+    knowledge at v, whose passages are among those d_opt takes."""
     return lambda c: optimistic.at(bound - c)
 
 

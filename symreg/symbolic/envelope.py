@@ -24,10 +24,14 @@ import bisect
 import heapq
 from typing import Callable, Optional
 
+from typing import TYPE_CHECKING
+
 from ..automaton import TaskAutomaton
 from ..model import Edge, World
 from .arena import SymbolicArena
-from .best import BestResponse
+
+if TYPE_CHECKING:  # best imports plain_distance from here
+    from .best import BestResponse
 
 
 def envelope(arena: SymbolicArena, best: BestResponse, regret: bool) -> Optional[object]:
@@ -35,12 +39,8 @@ def envelope(arena: SymbolicArena, best: BestResponse, regret: bool) -> Optional
     bounds do not hold (a hidden fact that is not a door)."""
     enc, bdd = arena.enc, arena.enc.bdd
     world, dfa = enc.world, enc.automaton
-    if best.optimistic is None:
-        return None
-    q0 = dfa.step(dfa.initial, world.labels(world.start))
-    plain = _distances(world, dfa, q0, lambda e: e not in world.gates)
-    bound = min((g for (x, q), g in plain.items() if q in dfa.accepting), default=None)
-    if bound is None:  # the world is not winnable (the engine says so before asking)
+    bound = plain_distance(world, dfa)
+    if any(f.kind != "door" for f in world.facts) or bound is None:  # (None: not winnable)
         return None
     levels = [(0, bdd.true)]
     if regret:
@@ -48,7 +48,7 @@ def envelope(arena: SymbolicArena, best: BestResponse, regret: bool) -> Optional
                      for k in world.reveal(world.no_knowledge, world.start))
         values, sets = best.values, best.layers.sets
         levels = [(b, u & ~sets[i - 1] if i else u) for i, (b, u) in enumerate(zip(values, sets))]
-    near = _within(enc, _distances(world, dfa, q0, lambda e: True))
+    near = _within(enc, _distances(world, dfa, lambda e: True))
     inside = bdd.false
     for b, knowledge in levels:
         for c, d in zip(best.optimistic.values, best.optimistic.sets):
@@ -75,10 +75,17 @@ def _within(enc, g0: dict) -> Callable:
     return near
 
 
-def _distances(world: World, dfa: TaskAutomaton, q0: int,
-               passable: Callable[[Edge], bool]) -> dict:
+def plain_distance(world: World, dfa: TaskAutomaton) -> Optional[int]:
+    """The least cost of finishing the task over the passages no hidden fact gates: a play
+    that exists, and wins, in every world (None where there is none)."""
+    plain = _distances(world, dfa, lambda e: e not in world.gates)
+    return min((g for (x, q), g in plain.items() if q in dfa.accepting), default=None)
+
+
+def _distances(world: World, dfa: TaskAutomaton, passable: Callable[[Edge], bool]) -> dict:
     """The least cost from the start to each (x, q) over the passable edges (none out of an
     accepting stage: the task is done there)."""
+    q0 = dfa.step(dfa.initial, world.labels(world.start))
     dist = {(world.start, q0): 0}
     heap = [(0, world.start, q0)]
     while heap:
