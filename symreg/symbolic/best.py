@@ -53,10 +53,12 @@ def best_response(arena: SymbolicArena, winning, initial, start,
     assert bdd.support(winning) | bdd.support(initial) <= arena.current_vars
     assert bdd.support(start) <= set(enc.layout.x + enc.layout.q)
     result = None
-    with progress.phase("B(K): lower bound, distances with unknown facts favourable"):
+    doors = all(f.kind == "door" for f in enc.world.facts)
+    with progress.phase("B(K): lower bound, distances with unknown "
+                        + ("doors open" if doors else "facts favourable")):
         optimistic = _distances(arena, arena.optimistic_moves, progress.layer)
     bound = plain_distance(enc.world, enc.automaton)   # every B(K) is at most that
-    if all(f.kind == "door" for f in enc.world.facts):
+    if doors:
         fast = _at_start(arena, optimistic, start)
         with progress.phase("B(K): upper bound, distances through moves that win"):
             up = _at_start(arena, _distances(arena, _winning_where_standing(arena, winning),
