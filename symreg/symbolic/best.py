@@ -22,6 +22,7 @@ Two exact ways, and the engine says which one it used (``b_method``):
 from __future__ import annotations
 
 from dataclasses import dataclass
+
 from ..progress import SILENT, Progress
 from .arena import SymbolicArena
 from .envelope import plain_distance
@@ -66,7 +67,7 @@ def best_response(arena: SymbolicArena, winning, initial, start,
         if fast.values == up.values and all(a == b for a, b in zip(fast.sets, up.sets)):
             result = BestResponse(fast, "fact3", optimistic)
         elif up.final == enc.invariant_knowledge:   # and at most the largest B_up
-            bound = min(bound, up.values[-1])
+            bound = up.values[-1] if bound is None else min(bound, up.values[-1])
     if result is None:
         inside = None if bound is None else _worth_following(optimistic, bound)
         with progress.phase("B(K): forward layers over the knowledge gathered"):
