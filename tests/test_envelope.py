@@ -1,7 +1,7 @@
 """Bounds that cut the symbolic sets. The envelope (``symbolic.envelope``): every vertex an
 optimal strategy visits is inside it, and the layers restricted to it give the same values and
 the same strategy as the whole arena's. The forward layers of B(K): cut where g + d_opt exceeds
-the largest upper bound of B, they give the same B."""
+an upper bound of every B(K), they give the same B."""
 
 from __future__ import annotations
 
