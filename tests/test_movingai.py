@@ -19,7 +19,7 @@ from symreg.parser import parse
 from symreg.symbolic import SymbolicEngine
 
 MAPS = Path(__file__).resolve().parent.parent / "maps"
-BUNDLED = ["room-64-64-16", "maze-32-32-2", "maze-32-32-4", "den101d"]
+BUNDLED = ["room-64-64-16", "room-64-64-8", "maze-32-32-2", "maze-32-32-4", "den101d"]
 
 
 def grid(*rows: str) -> Grid:
