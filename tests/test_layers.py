@@ -1,15 +1,18 @@
-"""The symbolic layer functions refuse a reveal mode they do not know (a typo used to mean
-"none", planning in a fixed world, silently)."""
+"""The symbolic layer functions: they refuse a reveal mode they do not know (a typo used to mean
+"none", planning in a fixed world, silently), and the forward layers step each vertex once."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, example, given, settings
 
-from symreg.parser import load
+from symreg.parser import load, parse
+from symreg.printer import to_srg
 from symreg.symbolic import SymbolicEngine
-from symreg.symbolic.layers import extract, value_layers
+from symreg.symbolic.layers import _layered, extract, forward_layers, value_layers
+from worlds import worlds
 
 MOTIVATING = Path(__file__).resolve().parent.parent / "specs" / "motivating.srg"
 
@@ -36,3 +39,35 @@ def test_every_mode_gives_layers_over_current_variables(engine, reveal):
     assert layers.values[0] == 0 and layers.final != engine.bdd.false
     for u in layers.sets:
         assert engine.bdd.support(u) <= engine.arena.current_vars
+
+
+# The start reaches a at cost 0 and the goal through it at 3 (directly at 5): a enters layer 0
+# by a zero-cost move, after the layer's first iterate.
+ZERO_COST = parse("""world zero
+region s, a
+region g : goal
+start s
+edge s -> a cost 0
+edge a -> g cost 3
+edge s -> g cost 5
+task "F goal"
+""", "zero.srg").world
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=list(HealthCheck),
+          database=None)
+@given(worlds(max_regions=6, max_doors=3, patterns=True, max_cost=4))
+@example(ZERO_COST)
+def test_forward_layers_step_each_ring_once(world):
+    """The forward layers step only the vertices that entered at c - w into layer c; stepping
+    the whole layer D_{c-w} each time, the definition, gives the same layers (zero-cost moves,
+    doors and successor patterns included)."""
+    engine = SymbolicEngine(parse(to_srg(world), "<random>"))
+    arena = engine.arena
+    moves = {w: arena.into(engine.winning, w, "all") for w in arena.moves}
+    seed = engine.initial & engine.winning
+    rings = forward_layers(arena, seed, moves)
+    whole = _layered(arena, moves, lambda c: seed, [0], seen=lambda z: z,
+                     step=lambda z, w: arena.post(z, moves[w]))
+    assert rings.values == whole.values
+    assert all(a == b for a, b in zip(rings.sets, whole.sets))

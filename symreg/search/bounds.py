@@ -26,6 +26,7 @@ from __future__ import annotations
 import heapq
 import itertools
 from array import array
+from collections import deque
 from functools import lru_cache
 
 from ..automaton import TaskAutomaton
@@ -37,6 +38,12 @@ WHOLE_GRAPH = 1024
 once, by inserting doors into a known set; larger ones an A* per queried state. Measured side by
 side (CPU s, search engine, exact): 6x6 city with 22 doors 0.17 against 0.56 by A*, 8x8 with 49
 28.5 both, corridor rooms 16/24 6.7 against 4.5; a 32x32 city (3072 states) by A* 0.05 s."""
+
+
+ROWS = 1 << 20
+"""Rows kept at most (small product graphs), the oldest dropped first: they are most of the
+search's memory (9x9 city with 64 doors, seed 3: 1.1 M rows, 1.6 of its 2.1 GB; 10x10 with 81
+passed 20 GB)."""
 
 
 class Distances:
@@ -94,6 +101,7 @@ class Distances:
                     if (gate >> a) & 1:
                         self.atom_back[a].append((s, p, w))
         self._graphs: dict[int, object] = {}   # usable atoms -> distances (rows, or A*'s memo)
+        self._kept: deque[int] = deque()        # the rows' masks, oldest first
         far = sum(w for edges in self.out for _, w, _ in edges) * nq + 1
         self.far = far if far < 2**31 else None  # no distance reaches it: a row's INF
         self.unreached = self.far or INF
@@ -228,7 +236,7 @@ class Distances:
         while chain[-1] and chain[-1] not in self._graphs:
             chain.append(chain[-1] & (chain[-1] - 1))
         if chain[-1] not in self._graphs:
-            self._graphs[0] = self._rows(*self._backward(0))
+            self._keep(0, self._rows(*self._backward(0)))
         dist, nxt = self._graphs[chain.pop()]
         nq, back, pop, push = self.nq, self.back, heapq.heappop, heapq.heappush
         while chain:
@@ -253,8 +261,14 @@ class Distances:
                         dist[p], nxt[p] = d + w, region
                         push(heap, (d + w, p))
             self.searches += 1
-            self._graphs[mask] = (dist, nxt)
+            self._keep(mask, (dist, nxt))
         return dist, nxt
+
+    def _keep(self, mask: int, rows: tuple) -> None:
+        self._graphs[mask] = rows
+        self._kept.append(mask)
+        if len(self._kept) > ROWS:
+            self._graphs.pop(self._kept.popleft(), None)
 
     def _rows(self, dist: list, nxt: list):
         """A distance row and a next-region row as machine integers where every distance fits

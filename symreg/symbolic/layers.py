@@ -82,22 +82,26 @@ def forward_layers(arena: SymbolicArena, seed, moves, inside=None, progress=None
     _assert_support(arena, [seed], arena.current_vars)
     layers = _layered(arena, moves, lambda c: seed, [0], seen=lambda z: z,
                       step=lambda z, w: arena.post(z, moves[w]), inside=inside,
-                      progress=progress)
+                      progress=progress, rings=True)
     _assert_support(arena, [layers.final], arena.current_vars)
     return layers
 
 
 def _layered(arena: SymbolicArena, moves, terminal: Callable, terminal_values: list,
-             seen: Callable, step: Callable, stop=None, inside=None, progress=None) -> Layers:
+             seen: Callable, step: Callable, stop=None, inside=None, progress=None,
+             rings: bool = False) -> Layers:
     """The layering both directions share: ``step(seen(D), w)`` is what a cost-w move adds
     from layer D, kept only ``inside(c)`` where given. Only values where something can change
     are visited: the terminal values, then c + w for each value c that added vertices and
-    each positive edge cost w."""
+    each positive edge cost w. ``rings``: ``step`` distributes over union (an image), so
+    layer c steps only the vertices that entered at exactly c - w; the others were stepped at
+    their own value plus w."""
     bdd = arena.enc.bdd
     positive = [w for w in sorted(moves) if w > 0]
     layers = Layers(false=bdd.false)
     heap = sorted(set(terminal_values))
     done = set()
+    entered = {}    # rings: value -> the vertices that entered at it
     d = bdd.false
     while heap:
         c = heapq.heappop(heap)
@@ -109,9 +113,12 @@ def _layered(arena: SymbolicArena, moves, terminal: Callable, terminal_values: l
             break
         z = terminal(c)
         for w in positive:
-            i = bisect.bisect_right(layers.values, c - w)
-            if i:
-                z |= step(layers.targets[i - 1], w)
+            if rings and c - w in entered:
+                z |= step(entered[c - w], w)
+            elif not rings:
+                i = bisect.bisect_right(layers.values, c - w)
+                if i:
+                    z |= step(layers.targets[i - 1], w)
         z = d | (z & keep)
         ranks = [z & ~d]
         if 0 in moves:
@@ -119,6 +126,8 @@ def _layered(arena: SymbolicArena, moves, terminal: Callable, terminal_values: l
             ranks += added[1:]
         if z == d:
             continue
+        if rings:
+            entered[c] = ranks[0] if len(ranks) == 1 else z & ~d
         layers.values.append(c)
         layers.sets.append(z)
         layers.ranks.append(ranks)
