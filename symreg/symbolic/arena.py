@@ -48,10 +48,8 @@ def least_fixpoint(start, step: Callable, progress: Optional[Callable] = None
 
 @dataclass(frozen=True)
 class FactReveal:
-    """One hidden fact as the arena sees it: where it is revealed, its bits, its valid codes."""
+    """One hidden fact as the arena sees it: its bits and its valid codes."""
 
-    where: object        # BDD over x: the regions that reveal the fact
-    fresh: object        # where & not known: arriving there reveals it now
     known: str
     values: list
     domain: object       # BDD over the value bits: codes inside the domain
@@ -83,31 +81,54 @@ class SymbolicArena:
             self.moves[e.cost] = self.moves.get(e.cost, bdd.false) | (step & exists)
             self.optimistic_moves[e.cost] = self.optimistic_moves.get(e.cost, bdd.false) | (
                 step & optimistic)
-        self.reveals = []
-        for f, fact in enumerate(world.facts):
-            where = bdd.false
-            for r in fact.revealed_at:
-                where |= enc.region(r)
-            self.reveals.append(FactReveal(where, where & ~bdd.var(L.known[f]), L.known[f],
-                                       list(L.value[f]), enc.below(L.value[f], len(fact.domain))))
+        reveals = [FactReveal(L.known[f], list(L.value[f]),
+                              enc.below(L.value[f], len(fact.domain)))
+                   for f, fact in enumerate(world.facts)]
+        groups: dict[tuple, object] = {}      # the facts a region reveals -> those regions
+        for x in world.region_names:
+            if world.revealed_at[x]:
+                facts = tuple(sorted(world.revealed_at[x]))
+                groups[facts] = groups.get(facts, bdd.false) | enc.region(x)
+        self.groups = [(where, [reveals[f] for f in facts]) for facts, where in groups.items()]
+        self.revealing = bdd.false
+        for where, _ in self.groups:
+            self.revealing |= where
+
+    def _revealed(self, z, reveal: Callable):
+        """z with each fact seen at x revealed as ``reveal(part, fact)`` says, on the part of z
+        in the regions that reveal the same facts, a group of them at a time: each step then
+        works on a small part of z, and most groups are not in z at all (32x32 city with 120
+        doors: the successors of the strategy's vertices 0.08 s so, 0.68 s fact by fact over
+        the whole of z)."""
+        bdd = self.enc.bdd
+        out = z & ~self.revealing
+        for where, facts in self.groups:
+            part = z & where
+            if part != bdd.false:
+                for r in facts:
+                    part = reveal(part, r)
+                out |= part
+        return out & self.enc.invariant
 
     def reveal_all(self, z):
         """{(x, q, K) : every way the facts seen at x may be revealed leads into z}."""
         bdd = self.enc.bdd
-        for r in self.reveals:
-            after = bdd.let({r.known: True}, z & r.where)   # only where it is seen: small
+
+        def every(part, r):
+            after = bdd.let({r.known: True}, part)
             after = (bdd.forall(r.values, after) if r.domain == bdd.true
                      else bdd.or_forall(~r.domain, after, r.values))
-            z = bdd.ite(r.fresh, after, z)
-        return z & self.enc.invariant
+            return bdd.ite(bdd.var(r.known), part, after)
+        return self._revealed(z, every)
 
     def reveal_some(self, z):
         """{(x, q, K) : some way the facts seen at x may be revealed leads into z}."""
         bdd = self.enc.bdd
-        for r in self.reveals:
-            after = bdd.and_exists(r.domain, bdd.let({r.known: True}, z & r.where), r.values)
-            z = bdd.ite(r.fresh, after, z)
-        return z & self.enc.invariant
+
+        def some(part, r):
+            after = bdd.and_exists(r.domain, bdd.let({r.known: True}, part), r.values)
+            return bdd.ite(bdd.var(r.known), part, after)
+        return self._revealed(z, some)
 
     def post(self, z, relation):
         """Successors of the non-accepting vertices of z through ``relation`` (over x, q, K,
@@ -116,13 +137,12 @@ class SymbolicArena:
         enc, bdd = self.enc, self.enc.bdd
         L = enc.layout
         moved = bdd.and_exists(z & self.not_accepting, relation, list(L.x + L.q))
-        z = bdd.let(dict(zip(L.xp + L.qp, L.x + L.q)), moved)
-        for r in self.reveals:
-            here = z & r.where
-            already = bdd.let({r.known: True}, here)
-            unknown = bdd.exist(r.values, bdd.let({r.known: False}, here))
-            z = bdd.ite(r.where, bdd.var(r.known) & (already | (unknown & r.domain)), z)
-        return z & enc.invariant
+
+        def any_value(part, r):
+            known = bdd.var(r.known)
+            return (part & known) | (known & r.domain &
+                                     bdd.exist([r.known] + r.values, part & ~known))
+        return self._revealed(bdd.let(dict(zip(L.xp + L.qp, L.x + L.q)), moved), any_value)
 
     @cached_property
     def every_move(self):
