@@ -213,8 +213,11 @@ def test_search_engine_breaks_ties_or_says_why_not(monkeypatch):
     def over_budget(self, roots):
         raise tiebreak.OverBudget
     monkeypatch.setattr(tiebreak.TieBreak, "solve", over_budget)
-    unbroken = SearchEngine(parse(doors_only, "doors.srg")).solve("exact").to_json()
-    assert unbroken["tie_break"] == "none" and "tests" in unbroken["ties_unbroken"]
+    unbroken = SearchEngine(parse(doors_only, "doors.srg")).solve("exact")
+    assert unbroken.tie_break == "none" and "tests" in unbroken.stats["ties_unbroken"]
+    # its own strategy, valued once the tie-break gave up
+    own = SearchEngine(parse(doors_only, "doors.srg")).solve("exact", "none")
+    assert outcome(unbroken) == outcome(own)
 
 
 def test_methods_without_a_value_function():

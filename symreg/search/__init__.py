@@ -34,7 +34,7 @@ from ..symbolic import SymbolicStrategy
 from ..symbolic.layers import extract, value_layers
 from .bounds import INF, Distances
 from .bounded import bounded_evaluation, deferred_step, remembered_at
-from .evaluate import evaluate, key_of
+from .evaluate import Plays, evaluate, key_of, visit
 from .game import Game, Key, OverBudget, initial
 from .tiebreak import TieBreak
 from .winning import WinningRegion
@@ -217,8 +217,10 @@ class SearchEngine:
 
     def _tie_break(self, game: Game, order, stats: dict) -> tuple:
         """(the tie-broken strategy's moves, ``tiebreak.py``, or the search's own strategy,
-        the search's own strategy's vertex-by-vertex evaluation or None, and the chosen
-        strategy's remembered moves: the plan is its move elsewhere). The tie-break
+        the search's own strategy's vertex-by-vertex evaluation where ties stay unbroken, else
+        None, and the chosen strategy's remembered moves: the plan is its move elsewhere). Its
+        own strategy's vertices are found first and valued only if the tie-break gives up
+        (6x6 city with 25 doors: valuing them took 3.4 of the tie-break's 7.3 s). The tie-break
         may cost half what the search did, in tests and in vertices, or a fixed allowance
         where that is more (8x8 city with 49 doors, seed 3: with no limit the attempt took
         67 s and 11 GB where the search took 7 s). Where the search's own strategy visits
@@ -228,8 +230,8 @@ class SearchEngine:
         bounded evaluation values the strategy instead (8x8 seed 3: the attempt to value it
         vertex by vertex, up to 195 k, took 46 of 66 s)."""
         tests = vertices = max(10 * FIRST_TRY, game.tests // 2)
-        own = evaluate(self.dist, game.choose, self.roots,
-                       min(2 * vertices, EVALUATION_BUDGET // len(self.dist.back)))
+        own = visit(self.dist, game.choose, self.roots,
+                    min(2 * vertices, EVALUATION_BUDGET // len(self.dist.back)))
         if own is None:
             if self.budget is not None:
                 raise OverBudget
@@ -248,10 +250,10 @@ class SearchEngine:
             stats["ties_unbroken"] = (f"the moves attaining the value need more than {tests} "
                                       f"tests or {vertices} vertices to compare; --engine "
                                       "symbolic breaks ties")
-            return game.choose, own, game.move
+            return game.choose, own.evaluation() if isinstance(own, Plays) else own, game.move
         finally:
             game.budget = budget
-        return tie.choose, own, {**game.move, **tie.choice}
+        return tie.choose, None, {**game.move, **tie.choice}
 
     def _evaluate(self, game: Optional[Game], choose, table: Optional[dict], stats: dict,
                   tied: bool = False, own: Optional[Evaluation] = None):

@@ -9,6 +9,7 @@ with to a world where B stays (``Distances.completion``: for doors T_opt, Fact 3
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Callable, Optional
 
 from ..reason import ending
@@ -17,15 +18,49 @@ from .bounds import Distances
 from .game import Key
 
 
+@dataclass
+class Plays:
+    """The vertices a strategy visits, found and not yet valued: each key's (cost, outcomes),
+    None where accepting, and every key after its outcomes."""
+
+    dist: Distances
+    roots: list[Key]
+    step: dict[Key, Optional[tuple]]
+    order: list[Key]
+
+    def evaluation(self) -> Evaluation:
+        dist, step, roots = self.dist, self.step, self.roots
+        value: dict[Key, tuple] = {}      # key -> (regret, worst, best, next key or None, cost)
+        for v in self.order:
+            if step[v] is None:
+                value[v] = (-dist.best(v[1] & ~v[2]), 0, 0, None, 0)
+                continue
+            w, outs = step[v]
+            top = max(outs, key=lambda u: value[u][0])     # the first that attains the max
+            value[v] = (w + value[top][0], w + max(value[u][1] for u in outs),
+                        w + min(value[u][2] for u in outs), top, w)
+        start = max(roots, key=lambda u: value[u][0])
+        return Evaluation(True, value[start][0], max(value[u][1] for u in roots),
+                          min(value[u][2] for u in roots), _witness(dist, value, start))
+
+
 def evaluate(dist: Distances, choose: Callable[[Key], int], roots: list[Key],
              budget: int) -> Optional[Evaluation]:
     """None when the strategy visits more than ``budget`` vertices (facts that do not matter
-    multiply them; the symbolic evaluation does not mind them). The vertices are found first
-    and valued after, so that a strategy past the budget costs no B(K): on a 9x9 city with 64
-    doors, seed 1, B was 85 % of the time of finding 40 k vertices."""
+    multiply them; the symbolic evaluation does not mind them)."""
+    plays = visit(dist, choose, roots, budget)
+    return plays.evaluation() if isinstance(plays, Plays) else plays
+
+
+def visit(dist: Distances, choose: Callable[[Key], int], roots: list[Key],
+          budget: int) -> Plays | Evaluation | None:
+    """The strategy's vertices, or the Evaluation of where it fails, or None past ``budget``
+    vertices. They are found before they are valued, so that a strategy past the budget, or
+    one that is never valued, costs no B(K): on a 9x9 city with 64 doors, seed 1, B was 85 %
+    of the time of finding 40 k vertices."""
     world, nq = dist.world, dist.nq
-    step: dict[Key, Optional[tuple]] = {}   # key -> (cost, outcomes); None where accepting
-    order: list[Key] = []                   # every key after its outcomes
+    step: dict[Key, Optional[tuple]] = {}
+    order: list[Key] = []
     finished: set[Key] = set()
     for root in roots:
         stack = [root]
@@ -58,18 +93,7 @@ def evaluate(dist: Distances, choose: Callable[[Key], int], roots: list[Key],
                 if len(step) > budget:
                     return None
                 stack.extend(u for u in outs if u not in finished)
-    value: dict[Key, tuple] = {}      # key -> (regret, worst, best, next key or None, cost)
-    for v in order:
-        if step[v] is None:
-            value[v] = (-dist.best(v[1] & ~v[2]), 0, 0, None, 0)
-            continue
-        w, outs = step[v]
-        top = max(outs, key=lambda u: value[u][0])     # the first that attains the max
-        value[v] = (w + value[top][0], w + max(value[u][1] for u in outs),
-                    w + min(value[u][2] for u in outs), top, w)
-    start = max(roots, key=lambda u: value[u][0])
-    return Evaluation(True, value[start][0], max(value[u][1] for u in roots),
-                      min(value[u][2] for u in roots), _witness(dist, value, start))
+    return Plays(dist, roots, step, order)
 
 
 def _witness(dist: Distances, value: dict, v: Key) -> Witness:
