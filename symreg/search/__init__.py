@@ -220,7 +220,8 @@ class SearchEngine:
         the search's own strategy's vertex-by-vertex evaluation where ties stay unbroken, else
         None, and the chosen strategy's remembered moves: the plan is its move elsewhere). Its
         own strategy's vertices are found first and valued only if the tie-break gives up
-        (6x6 city with 25 doors: valuing them took 3.4 of the tie-break's 7.3 s). The tie-break
+        (6x6 city with 25 doors: the tie-break took 2.9 s when they were valued first, 2.0 s
+        so). The tie-break
         may cost half what the search did, in tests and in vertices, or a fixed allowance
         where that is more (8x8 city with 49 doors, seed 3: with no limit the attempt took
         67 s and 11 GB where the search took 7 s). Where the search's own strategy visits
