@@ -424,13 +424,15 @@ def markdown(rows: list[dict]) -> str:
 
 def _versus(summary: list[dict]) -> str:
     """The engines side by side, per world configuration (family, size, doors, costs, method),
-    with the fastest marked and whether every engine found the same regret per seed."""
+    with the fastest marked and whether every engine found the same regret per seed. Engines
+    that applied different tie-breaks (the search leaves ties it cannot afford) share a row,
+    whose method names each one's."""
     engines = list(dict.fromkeys(_engine_name(s) for s in summary))
     if len(engines) < 2:
         return ""
     by: dict[tuple, dict] = {}
     for s in summary:
-        key = (s["family"], s["size"], s["doors"], s["scale"], _method(s))
+        key = (s["family"], s["size"], s["doors"], s["scale"], s["method"])
         by.setdefault(key, {})[_engine_name(s)] = s
     lines = ["| family | size | doors | costs | method | " + " | ".join(
         f"{e} median s" for e in engines) + " | same regrets |",
@@ -438,6 +440,11 @@ def _versus(summary: list[dict]) -> str:
     for (family, size, doors, scale, method), row in by.items():
         if len(row) < 2:
             continue
+        if len({s.get("ties") for s in row.values()}) == 1:
+            method = _method(next(iter(row.values())))
+        else:
+            method += ", ties " + "; ".join(f"{e} {row[e].get('ties') or '-'}"
+                                            for e in engines if e in row)
         cells = [_seconds(row[e]["median_seconds"], row[e]["timeout"]) if e in row else "-"
                  for e in engines]
         regrets = [s["regrets"] for s in row.values()]

@@ -139,6 +139,17 @@ def test_summary_medians_and_versus_table(tmp_path):
         read_csv([tmp_path / "missing.csv"])
 
 
+def test_engines_that_applied_different_tie_breaks_share_a_versus_row():
+    """The search may leave ties it cannot afford to break: its runs then say "none", and the
+    side-by-side table still compares it with the layers, naming each one's tie-breaks."""
+    rows = [dict(_row(seed, engine, 0.1 * (seed + 1)), ties=ties)
+            for seed in range(2) for engine, ties in
+            (("symbolic", "worst-case"), ("search", "none" if seed else "worst-case"))]
+    table = markdown(rows)
+    assert ("| city | 3 | 2 | x1 | exact, ties symbolic/cudd worst-case; search none,worst-case "
+            "| 0.15 | 0.15 | yes |") in table
+
+
 def test_run_lines_read_as_english():
     from symreg.bench import describe
     row = {"family": "city", "size": 2, "doors": 1, "seed": 0, "engine": "symbolic",
