@@ -52,8 +52,9 @@ def dense(world: World) -> bool:
     gated by a hidden fact, or the map is small. ``--engine auto`` runs the search there;
     elsewhere it first tries the search within ``FIRST_TRY`` tests, then the symbolic layers,
     which do not mind facts that do not matter (BENCHMARKS.md, seventh pass: 32x32 cities with
-    120 doors, 6 % of their streets, take the search 0.15-4.4 s by seed and the layers
-    2.6-5.5 s; a 24x24 city with 66 doors, seed 0, the search 4.4 s and the layers 2.7 s)."""
+    120 doors, 6 % of their streets, take the search 0.15-4.4 s by seed, the layers 2.6 and
+    5.5 s on seeds 1 and 0; a 24x24 city with 66 doors, seed 0, the search 4.4 s and the
+    layers 2.7 s)."""
     doors = {(e.source, e.target, e.door) for e in world.edges if e.door is not None}
     if any((t, s, d) not in doors for s, t, d in doors):
         return False
