@@ -89,10 +89,10 @@ class SymbolicArena:
             if world.revealed_at[x]:
                 facts = tuple(sorted(world.revealed_at[x]))
                 groups[facts] = groups.get(facts, bdd.false) | enc.region(x)
-        self.groups = [(where, [reveals[f] for f in facts]) for facts, where in groups.items()]
-        self.revealing = bdd.false
-        for where, _ in self.groups:
-            self.revealing |= where
+        self._groups = [(where, [reveals[f] for f in facts]) for facts, where in groups.items()]
+        self._revealing = bdd.false
+        for where, _ in self._groups:
+            self._revealing |= where
 
     def _revealed(self, z, reveal: Callable):
         """z with each fact seen at x revealed as ``reveal(part, fact)`` says, on the part of z
@@ -101,8 +101,8 @@ class SymbolicArena:
         doors: the successors of the strategy's vertices 0.08 s so, 0.68 s fact by fact over
         the whole of z)."""
         bdd = self.enc.bdd
-        out = z & ~self.revealing
-        for where, facts in self.groups:
+        out = z & ~self._revealing
+        for where, facts in self._groups:
             part = z & where
             if part != bdd.false:
                 for r in facts:
