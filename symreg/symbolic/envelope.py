@@ -49,12 +49,16 @@ def envelope(arena: SymbolicArena, best: BestResponse, regret: bool) -> Optional
         values, sets = best.values, best.layers.sets
         levels = [(b, u & ~sets[i - 1] if i else u) for i, (b, u) in enumerate(zip(values, sets))]
     near = _within(enc, _distances(world, dfa, lambda e: True))
-    inside = bdd.false
-    for b, knowledge in levels:
-        for c, d in zip(best.optimistic.values, best.optimistic.sets):
-            if c > bound + b:
-                break
-            inside |= knowledge & d & near(bound + b - c)
+    inside, previous = bdd.false, bdd.false
+    for c, d in zip(best.optimistic.values, best.optimistic.sets):
+        # where d_opt = c: g0 <= bound + B(K) - c, built from small sets over K and over
+        # (x, q) first, then one conjunction with the large ring (rooms 32 / 48: 3111 pairs of
+        # values, each a conjunction with a large layer before)
+        allowed = bdd.false
+        for b, knowledge in levels:
+            allowed |= knowledge & near(bound + b - c)
+        inside |= d & ~previous & allowed
+        previous = d
     return inside & enc.invariant
 
 
