@@ -223,12 +223,11 @@ class SearchEngine:
         None, and the chosen strategy's remembered moves: the plan is its move elsewhere). Its
         own strategy's vertices are found first and valued only if the tie-break gives up
         (6x6 city with 25 doors: the tie-break took 2.9 s when they were valued first, 2.0 s
-        so). The tie-break
-        may cost half what the search did, in tests and in vertices, or a fixed allowance
-        where that is more (8x8 city with 49 doors, seed 3: with no limit the attempt took
-        67 s and 11 GB where the search took 7 s). Where the search's own strategy visits
-        more than twice those vertices (facts seen on the way multiply them), so does the
-        part of the arena where moves attain the value, and ties stay unbroken:
+        so). The tie-break may cost half what the search did, in tests and in vertices, or a
+        fixed allowance where that is more (8x8 city with 49 doors, seed 3: with no limit the
+        attempt took 67 s and 11 GB where the search took 7 s). Where the search's own strategy
+        visits more than twice those vertices (facts seen on the way multiply them), so does
+        the part of the arena where moves attain the value, and ties stay unbroken:
         ``stats["ties_unbroken"]`` says why (the solution's tie-break is then "none"); the
         bounded evaluation values the strategy instead (8x8 seed 3: the attempt to value it
         vertex by vertex, up to 195 k, took 46 of 66 s)."""
