@@ -5,7 +5,8 @@ can take tens of seconds, so an alarm alone overshoots. The command therefore ru
 child: at the limit the child's alarm raises ResourceLimit (the command ends as usual: its
 message, the rows ``compare`` finished); if the child is still inside the BDD package a
 moment later, the parent kills it and ends the command itself with what the child reported
-so far (``report``). A child that has ``finished`` computing is left to write its output.
+so far (``report``). A child that has ``finished`` computing, or whose alarm has gone off in
+Python, is left to end by itself.
 The child writes to the parent's stdout and stderr (through the parent when they are not
 files, e.g. captured by a test).
 The library never uses this module; it is the command line's.
@@ -54,6 +55,9 @@ def run(work: Callable[[], int], seconds: float,
         try:
             with alarm(seconds - (time.monotonic() - start), limit_message(seconds)):
                 code = work()
+        except BaseException:   # a bug, not a limit: shown as Python shows it, exit 1
+            sys.excepthook(*sys.exc_info())
+            code = 1
         finally:
             sys.stdout.flush()
             sys.stderr.flush()
@@ -138,11 +142,24 @@ def limit_message(seconds: float) -> str:
     return f"the time limit of {seconds:g} s was reached"
 
 
+def _importing(frame) -> bool:
+    while frame is not None:
+        if frame.f_code.co_filename.startswith("<frozen importlib"):
+            return True
+        frame = frame.f_back
+    return False
+
+
 @contextmanager
 def alarm(seconds: float, message: str):
     """ResourceLimit(message) once ``seconds`` have passed (at the next bytecode: see the
-    module docstring)."""
-    def expire(*_):
+    module docstring), but never inside an import: a module interrupted while it initialises
+    is left half made (a Cython one warns), so the alarm waits until the import is over."""
+    def expire(_signal, frame):
+        if _importing(frame):
+            signal.setitimer(signal.ITIMER_REAL, 0.005)
+            return
+        _send({"finished": True})   # the child ends by itself now: not killed as it says so
         raise ResourceLimit(message)
 
     previous = signal.signal(signal.SIGALRM, expire)

@@ -134,7 +134,7 @@ class _Builder:
         try:
             tree = _parser().parse(self.text if self.text.endswith("\n") else self.text + "\n")
         except lark.exceptions.VisitError as error:   # raised in a rule's callback, e.g.
-            raise error.orig_exc from None              # --timeout's alarm: not a syntax error
+            raise _cause(error) from None                # --timeout's alarm: not a syntax error
         except lark.exceptions.LarkError as error:
             raise self.syntax_error(error) from None
         by_kind: dict[str, list[Tree]] = {}
@@ -362,6 +362,14 @@ class _Builder:
             raise self.at(brace, f"{{{', '.join(sorted(option))}}} is not one of "
                                  f"`{token}`'s successor sets")
         return options.index(option)
+
+
+def _cause(error: lark.exceptions.VisitError) -> BaseException:
+    """What a callback raised, through lark's nested transformers (its grammar is built by
+    transformers that call transformers)."""
+    while isinstance(error, lark.exceptions.VisitError):
+        error = error.orig_exc
+    return error
 
 
 def _short(text: str) -> str:

@@ -8,7 +8,11 @@ import signal
 import subprocess
 import sys
 
-from symreg import deadline
+import pytest
+from lark.exceptions import VisitError
+
+from symreg import deadline, parser
+from symreg.errors import ResourceLimit
 
 
 def test_a_child_deaf_to_the_alarm_is_killed_and_its_reports_kept(capsys):
@@ -46,3 +50,42 @@ def test_compare_at_its_time_limit_prints_a_marked_table(tmp_path):
     assert out.returncode == 2 and out.stderr == "the time limit of 0.01 s was reached\n"
     assert json.loads(out.stdout) == [{"method": "exact", "finished": False},
                                       {"method": "paper", "finished": False}]
+
+
+def test_a_bug_in_the_child_shows_its_traceback_and_exits_1(capsys):
+    def broken() -> int:
+        raise ZeroDivisionError("a bug")
+
+    assert deadline.run(broken, 30, lambda _: None) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("Traceback") and "ZeroDivisionError: a bug" in err
+
+
+def test_the_alarm_waits_until_an_import_is_over(tmp_path, monkeypatch, capsys):
+    (tmp_path / "slow_module.py").write_text(
+        "import time\nstart = time.monotonic()\nwhile time.monotonic() - start < 0.1:\n"
+        "    pass\ncomplete = True\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+
+    def importing() -> int:
+        try:
+            import slow_module
+            print("complete:", slow_module.complete)
+            while True:
+                pass
+        except ResourceLimit as limit:
+            print(limit, file=sys.stderr)
+            return 2
+
+    assert deadline.run(importing, 0.05, lambda _: None) == 2
+    assert capsys.readouterr() == ("complete: True\n", "the time limit of 0.05 s was reached\n")
+
+def test_the_alarm_comes_out_of_lark_as_the_limit(monkeypatch):
+    """Lark builds its grammar with transformers that call transformers: an alarm in there
+    reaches the parser wrapped twice, and must come out as the limit, not as lark's error."""
+    def building():
+        raise VisitError("expansion", None, VisitError("expansions", None, ResourceLimit("limit")))
+
+    monkeypatch.setattr(parser, "_parser", building)
+    with pytest.raises(ResourceLimit, match="limit"):
+        parser.parse("region a\n")
