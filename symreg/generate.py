@@ -7,12 +7,12 @@ winnable with every door closed: the uncertain passages are shortcuts over a kno
 - ``city(size, doors, seed)``: a size x size grid of cells with two-way streets; ``doors`` of the
   streets are uncertain two-way doors (revealed from both ends). Firefighting task: fetch an
   extinguisher without crossing the fire, then reach the fire. All doors are two-way, so the best
-  response's winning-move restriction never binds here (``b_method`` "fact3").
+  response's winning-move restriction never binds here.
 - ``rooms(rooms, doors, seed)``: a corridor with rooms hanging off it, entered one way; a room's
   exits (ahead to the corridor, or back) may be doors, seen only from inside or also through a
   window from the corridor. A room whose exits are all unseen doors is a trap the robot must not
-  enter, although the optimistic shortest path goes through it: there the restriction binds and
-  the symbolic engine computes B by forward search (``b_method`` "forward"). Task ``F goal``.
+  enter, although the optimistic shortest path goes through it: there the restriction binds.
+  Task ``F goal``.
 - ``patterns(size, k, seed)``: the city grid with every street known and ``k`` cells whose
   successors follow one of three patterns (the paper's own model), seen on arrival; every
   pattern keeps the cell's streets of the spanning tree, so every world stays winnable.

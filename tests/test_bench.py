@@ -39,7 +39,7 @@ def test_tiny_bench_through_the_cli(tmp_path, capsys):
     assert [r["engine"] for r in rows] == ["symbolic", "explicit"]
     assert all(r["status"] == "ok" for r in rows)
     assert rows[0]["regret"] == rows[1]["regret"] != ""
-    assert rows[0]["b_method"] == "fact3" and int(rows[0]["bdd_nodes"]) > 0
+    assert rows[0]["b_method"] == "completions" and int(rows[0]["bdd_nodes"]) > 0
     assert int(rows[0]["layers"]) > 0
     assert all(float(r["peak_rss_mb"]) > 0 and float(r["seconds"]) >= 0 for r in rows)
     assert (tmp_path / "bench.md").read_text() == captured.out

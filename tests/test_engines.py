@@ -21,6 +21,7 @@ from symreg.parser import load, parse
 from symreg.printer import to_srg
 from symreg.solve import METHODS
 from symreg.symbolic import SymbolicEngine
+from test_best import binds
 from worlds import BINDING, shortcut_world, worlds
 
 SPECS = sorted(Path(__file__).resolve().parent.parent.joinpath("specs").glob("*.srg"))
@@ -58,7 +59,7 @@ def check_agree(spec) -> None:
             assert outcome(got) == outcome(ref), (method, backend, to_srg(spec.world))
             if ref.strategy is None:
                 continue
-            assert got.stats["b_method"] in ("fact3", "forward")
+            assert got.stats["b_method"] == "completions"
             if method == "paper":
                 assert got.claimed_regret == ref.claimed_regret, (backend, to_srg(spec.world))
                 assert got.stats["iterations"] == ref.stats["iterations"]
@@ -98,7 +99,7 @@ def test_trap_regret_is_exact():
     claim 2 and regret 8."""
     spec = parse(BINDING["trap"], "trap.srg")
     engine = SymbolicEngine(spec)
-    assert engine.best.method == "forward"   # the Fact 3 bounds differ: the fallback is used
+    assert binds(engine)
     solution = engine.solve("exact")
     assert solution.evaluation.regret == 0
     assert solution.evaluation.worst_case_cost == 10
@@ -137,8 +138,7 @@ def test_shortcut_worlds_agree():
         if engine.winnable:
             regret = engine.solve("exact").evaluation.regret
             seen["regret > 0" if regret else "regret 0"] += 1
-            seen[SymbolicEngine(spec).best.method] += 1
-    assert seen["regret > 0"] >= 10 and seen["forward"] >= 5 and seen["fact3"] >= 5, seen
+    assert seen["regret > 0"] >= 10 and seen["regret 0"] >= 10, seen
 
 
 @pytest.mark.slow

@@ -1,7 +1,6 @@
-"""Bounds that cut the symbolic sets. The envelope (``symbolic.envelope``): every vertex an
-optimal strategy visits is inside it, and the layers restricted to it give the same values and
-the same strategy as the whole arena's. The forward layers of B(K): cut where g + d_opt exceeds
-an upper bound of every B(K), they give the same B."""
+"""The envelope (``symbolic.envelope``): every vertex an optimal strategy visits is inside it,
+and the layers restricted to it give the same values and the same strategy as the whole
+arena's. (The cut of B(K)'s layers is checked in test_best.py.)"""
 
 from __future__ import annotations
 
@@ -11,13 +10,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from symreg.explicit import ExplicitEngine
-from symreg.generate import city, patterns, rooms
+from symreg.generate import city
 from symreg.parser import parse
 from symreg.printer import to_srg
 from symreg.symbolic import SymbolicEngine
-from symreg.symbolic.best import _forward, _worth_following
-from symreg.symbolic.envelope import envelope, plain_distance
-from symreg.symbolic.layers import forward_layers
+from symreg.symbolic.envelope import envelope
 from test_engines import outcome, reached
 from worlds import BINDING, shortcut_world, worlds
 
@@ -29,7 +26,8 @@ def check_envelope(spec) -> None:
     inside = SymbolicEngine(spec)
     whole = SymbolicEngine(spec, envelope=False)
     for method in ("exact", "worst-case"):
-        p = envelope(inside.arena, inside.best, regret=method == "exact") if inside.best else None
+        p = (envelope(inside.arena, inside.best, lambda: inside.optimistic,
+                      regret=method == "exact") if inside.best else None)
         for tie_break in TIE_BREAKS:
             ref = explicit.solve(method, tie_break)
             got, full = inside.solve(method, tie_break), whole.solve(method, tie_break)
@@ -80,7 +78,7 @@ successors c : {b} | {a}
 task "F goal"
 """
     engine = SymbolicEngine(parse(text, "pattern.srg"))
-    assert envelope(engine.arena, engine.best, regret=True) is None
+    assert envelope(engine.arena, engine.best, lambda: engine.optimistic, regret=True) is None
     assert engine.solve("exact").stats["envelope"] is False
 
 
@@ -89,35 +87,7 @@ def test_envelope_leaves_out_part_of_a_city():
     makes them a detour, cannot be on an optimal play."""
     spec = parse(to_srg(city(size=4, doors=6, seed=0)), "city.srg")
     engine = SymbolicEngine(spec)
-    p = envelope(engine.arena, engine.best, regret=True)
+    p = envelope(engine.arena, engine.best, lambda: engine.optimistic, regret=True)
     vertices = list(ExplicitEngine(spec).arena.moves)
     inside = [v for v in vertices if engine.enc.vertex(*v) & p != engine.bdd.false]
     assert 0 < len(inside) < len(vertices)
-
-
-def test_forward_best_response_cut_by_its_upper_bound():
-    """Worlds where B(K) comes from the forward layers (hand-made binding worlds, shortcut
-    worlds, corridor rooms, random worlds with successor patterns): the same B with the cut as
-    without it, and in some of them the cut leaves layers out."""
-    texts = list(BINDING.values()) + [to_srg(shortcut_world(random.Random(seed)))
-                                      for seed in range(200)]
-    texts += [to_srg(rooms(rooms=8, doors=16, seed=seed)) for seed in range(3)]
-    texts += [to_srg(patterns(size=4, k=6, seed=seed)) for seed in range(3)]
-    shorter, kinds = 0, set()
-    for text in texts:
-        engine = SymbolicEngine(parse(text, "binding.srg"))
-        best = engine.best
-        if best is None or best.method != "forward":
-            continue
-        kinds |= {f.kind for f in engine.world.facts}
-        arena = engine.arena
-        whole = _forward(arena, engine.winning, engine.initial)   # no cut
-        assert whole.values == best.values
-        assert all(a == b for a, b in zip(whole.sets, best.layers.sets))
-        moves = {w: arena.into(engine.winning, w, "all") for w in arena.moves}
-        seed = engine.initial & engine.winning
-        bound = plain_distance(engine.world, engine.dfa)
-        if bound is not None:   # no plan over ungated passages: no cut
-            cut = forward_layers(arena, seed, moves, _worth_following(best.optimistic, bound))
-            shorter += len(cut.values) < len(forward_layers(arena, seed, moves).values)
-    assert kinds == {"door", "pattern"} and shorter >= 3, (kinds, shorter)

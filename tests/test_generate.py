@@ -19,6 +19,7 @@ from symreg.model import World
 from symreg.parser import load, parse
 from symreg.printer import to_srg
 from symreg.symbolic import SymbolicEngine
+from test_best import binds
 
 CITIES = [(2, 0, 0), (2, 1, 3), (3, 2, 0), (3, 4, 1), (4, 5, 2), (5, 16, 0), (6, 10, 7)]
 ROOMS = [(1, 0, 0), (1, 3, 1), (3, 4, 0), (4, 6, 2), (5, 15, 3)]
@@ -151,8 +152,7 @@ def test_winnable_with_every_door_closed(world):
 
 
 def test_rooms_make_the_restriction_bind():
-    methods = {SymbolicEngine(as_spec(rooms(4, 6, seed))).best.method for seed in range(8)}
-    assert "forward" in methods
+    assert any(binds(SymbolicEngine(as_spec(rooms(4, 6, seed)))) for seed in range(8))
 
 
 @pytest.mark.parametrize("world", [city(3, 2, 0), city(3, 4, 1), city(4, 3, 5), city(4, 4, 0),
@@ -168,7 +168,7 @@ def test_engines_agree(world):
 
 
 def test_a_binding_world_is_among_the_cross_checked():
-    assert SymbolicEngine(as_spec(rooms(4, 6, 3))).best.method == "forward"
+    assert binds(SymbolicEngine(as_spec(rooms(4, 6, 3))))
 
 
 @pytest.mark.parametrize("call, message", [

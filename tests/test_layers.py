@@ -1,5 +1,6 @@
 """The symbolic layer functions: they refuse a reveal mode they do not know (a typo used to mean
-"none", planning in a fixed world, silently), and the forward layers step each vertex once."""
+"none", planning in a fixed world, silently), and the layers over the worlds step each vertex
+once."""
 
 from __future__ import annotations
 
@@ -11,7 +12,8 @@ from hypothesis import HealthCheck, example, given, settings
 from symreg.parser import load, parse
 from symreg.printer import to_srg
 from symreg.symbolic import SymbolicEngine
-from symreg.symbolic.layers import _layered, extract, forward_layers, value_layers
+from symreg.symbolic.best import world_moves
+from symreg.symbolic.layers import _layered, extract, value_layers, world_layers
 from worlds import worlds
 
 MOTIVATING = Path(__file__).resolve().parent.parent / "specs" / "motivating.srg"
@@ -58,16 +60,17 @@ task "F goal"
           database=None)
 @given(worlds(max_regions=6, max_doors=3, patterns=True, max_cost=4))
 @example(ZERO_COST)
-def test_forward_layers_step_each_ring_once(world):
-    """The forward layers step only the vertices that entered at c - w into layer c; stepping
-    the whole layer D_{c-w} each time, the definition, gives the same layers (zero-cost moves,
-    doors and successor patterns included)."""
+def test_world_layers_step_each_ring_once(world):
+    """The layers over the worlds step only the vertices that entered at c - w into layer c;
+    stepping the whole layer D_{c-w} each time, the definition, gives the same layers
+    (zero-cost moves, doors and successor patterns included)."""
     engine = SymbolicEngine(parse(to_srg(world), "<random>"))
-    arena = engine.arena
-    moves = {w: arena.into(engine.winning, w, "all") for w in arena.moves}
-    seed = engine.initial & engine.winning
-    rings = forward_layers(arena, seed, moves)
-    whole = _layered(arena, moves, lambda c: seed, [0], seen=lambda z: z,
-                     step=lambda z, w: arena.post(z, moves[w]))
+    arena, enc, bdd = engine.arena, engine.enc, engine.bdd
+    moves, domain = world_moves(arena, engine.winning)
+    done = bdd.exist(enc.knowledge_vars, enc.accepting) & domain
+    rings = world_layers(arena, done, moves)
+    whole = _layered(arena, moves, lambda c: done, [0],
+                     seen=lambda z: enc.prime(arena.seen_in_a_world(z)),
+                     step=lambda target, w: bdd.and_exists(moves[w], target, enc.next_vars))
     assert rings.values == whole.values
     assert all(a == b for a, b in zip(rings.sets, whole.sets))

@@ -4,6 +4,7 @@ enumerating the arena or the environments."""
 from __future__ import annotations
 
 import time
+from functools import cached_property
 from typing import Optional
 
 from ..engine import Method, TieBreak, check_method, check_tie_break, relation_by_play
@@ -16,9 +17,9 @@ from .arena import SymbolicArena
 from .backend import Backend
 from .best import best_response
 from .encoding import Encoding
-from .envelope import envelope
+from .envelope import envelope, optimistic_distances
 from .evaluate import evaluate
-from .layers import attaining, attractor, extract, value_layers
+from .layers import Layers, attaining, attractor, extract, value_layers
 from .paper import algorithm1
 
 
@@ -74,8 +75,8 @@ class SymbolicEngine:
             t2 = time.perf_counter()
             self.best = None
             if self.winnable:
-                self.best = best_response(self.arena, self.winning, self.initial,
-                                          self.start_vertex(), progress)
+                self.best = best_response(self.arena, self.winning, self.start_vertex(),
+                                          progress)
             t3 = time.perf_counter()
         self.phases = {"encode": t1 - t0, "winning": t2 - t1, "best_response": t3 - t2}
 
@@ -121,8 +122,8 @@ class SymbolicEngine:
             terminal, values = (self.regret_terminal() if method == "exact"
                                 else self._cost_terminal())
             with phase:
-                inside = (envelope(self.arena, self.best, regret=method == "exact")
-                          if self.use_envelope else None)
+                inside = (envelope(self.arena, self.best, lambda: self.optimistic,
+                                   regret=method == "exact") if self.use_envelope else None)
                 if inside is None:
                     moves, within = self.arena.moves, terminal
                 else:
@@ -153,6 +154,12 @@ class SymbolicEngine:
                 "iterations": result.iterations, "converged": result.converged,
                 "layers": result.layers}
         raise AssertionError(method)  # checked by solve
+
+    @cached_property
+    def optimistic(self) -> Layers:
+        """d_opt, for the envelope: computed once, where it is asked for."""
+        with self.progress.phase("envelope: distances with unknown doors open"):
+            return optimistic_distances(self.arena)
 
     def _tie_broken(self, layers, tie_break: str):
         """Among the strategies that take a move attaining the layers' value at every vertex

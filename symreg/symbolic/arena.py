@@ -108,7 +108,7 @@ class SymbolicArena:
                 for r in facts:
                     part = reveal(part, r)
                 out |= part
-        return out & self.enc.invariant
+        return out
 
     def reveal_all(self, z):
         """{(x, q, K) : every way the facts seen at x may be revealed leads into z}."""
@@ -119,7 +119,7 @@ class SymbolicArena:
             after = (bdd.forall(r.values, after) if r.domain == bdd.true
                      else bdd.or_forall(~r.domain, after, r.values))
             return bdd.ite(bdd.var(r.known), part, after)
-        return self._revealed(z, every)
+        return self._revealed(z, every) & self.enc.invariant
 
     def reveal_some(self, z):
         """{(x, q, K) : some way the facts seen at x may be revealed leads into z}."""
@@ -128,7 +128,13 @@ class SymbolicArena:
         def some(part, r):
             after = bdd.and_exists(r.domain, bdd.let({r.known: True}, part), r.values)
             return bdd.ite(bdd.var(r.known), part, after)
-        return self._revealed(z, some)
+        return self._revealed(z, some) & self.enc.invariant
+
+    def seen_in_a_world(self, z):
+        """z over (x, q, S, C), S the facts known and C the world's value of every fact (known
+        or not, so no invariant), with the facts seen at x added to S: their values are C's,
+        there is nothing to quantify."""
+        return self._revealed(z, lambda part, r: self.enc.bdd.let({r.known: True}, part))
 
     def post(self, z, relation):
         """Successors of the non-accepting vertices of z through ``relation`` (over x, q, K,
@@ -142,7 +148,8 @@ class SymbolicArena:
             known = bdd.var(r.known)
             return (part & known) | (known & r.domain &
                                      bdd.exist([r.known] + r.values, part & ~known))
-        return self._revealed(bdd.let(dict(zip(L.xp + L.qp, L.x + L.q)), moved), any_value)
+        return self._revealed(bdd.let(dict(zip(L.xp + L.qp, L.x + L.q)), moved),
+                              any_value) & enc.invariant
 
     @cached_property
     def every_move(self):

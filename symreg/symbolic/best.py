@@ -2,21 +2,19 @@
 compatible with the knowledge K (docs/design.md, Facts 1 and 3). Returned as layers over K alone:
 Bset_b = {K : B(K) <= b}.
 
-Two exact ways, and the engine says which one it used (``b_method``):
+B(K) is the least, over the completions C of K (the worlds that agree with K), of B(C): the
+cheapest play in the world C through moves that win at the knowledge the robot has when it makes
+them (a strategy can follow that play and still win wherever the world turns out otherwise). In
+the world C, the robot's knowledge is the set S of facts it has seen, valued as C says. So one
+set of backward value layers over (x, q, S, C) gives B(C) for every C at once
+(``layers.world_layers``), in the variables of (x, q, K): S in the known bits, C in the value
+bits, which here are meaningful where a fact is unknown too. A winning move of the arena is
+taken at K = (S, C restricted to S); arriving at x' adds the facts seen there to S.
 
-- ``fact3`` (worlds whose facts are all doors): winning is monotone in the order
-  unknown < closed < open, so B(K) = opt_W(T_opt(K)), the best winning play in the world that
-  opens every door K does not know. It is bracketed by two fixed-world shortest paths with K as
-  a static parameter: B_fast drops the winning-move restriction (a lower bound), B_up keeps
-  only the moves that win even when the robot knows no more than what it sees where it stands
-  and at the start (an upper bound, by monotonicity). Where the two agree for every K, both
-  equal B. The cost grows with the BDDs, not with the number of knowledge sets.
-- ``forward`` (any world, patterns too, and door worlds whose bounds differ): cooperative
-  forward layers over the knowledge gathered along plays through winning moves,
-  F_c = {(x, q, K_u) reached with cost <= c}, then Bset_c = {K : some accepting K_u in F_c is
-  compatible with K}. A vertex reached with cost c is kept only where c + d_opt is at most an
-  upper bound of every B(K) (the plan over ungated passages; in door worlds also the largest
-  B_up): no play through it attains a B(K).
+The layers keep only the (x, q) whose distance from the start, every passage open, is at most
+``bound`` - c, where ``bound`` is the plan over ungated passages (it exists, and wins, in every
+world): a play that attains some B(C) <= ``bound`` passes nowhere else. Then
+Bset_c = {K : some completion of K has B(C) <= c}.
 """
 
 from __future__ import annotations
@@ -25,15 +23,16 @@ from dataclasses import dataclass
 
 from ..progress import SILENT, Progress
 from .arena import SymbolicArena
-from .envelope import plain_distance
-from .layers import Layers, forward_layers, value_layers
+from .envelope import distances_from_start, plain_distance
+from .layers import Layers, world_layers
+
+METHOD = "completions"
 
 
 @dataclass
 class BestResponse:
     layers: Layers          # over knowledge variables only
     method: str
-    optimistic: Layers  # d_opt(x, q, K) over the passages some completion of K has
 
     def at(self, b):
         return self.layers.at(b)
@@ -46,118 +45,65 @@ class BestResponse:
         return self.layers.values
 
 
-def best_response(arena: SymbolicArena, winning, initial, start,
-                  progress: Progress = SILENT) -> BestResponse:
-    """``initial``: the start's vertices after its revelations; ``start``: the start region
-    and task stage whatever the knowledge."""
+def best_response(arena: SymbolicArena, winning, start, progress: Progress = SILENT
+                  ) -> BestResponse:
+    """``winning``: the winning region; ``start``: the start region and task stage whatever
+    the knowledge."""
     enc, bdd = arena.enc, arena.enc.bdd
-    assert bdd.support(winning) | bdd.support(initial) <= arena.current_vars
-    assert bdd.support(start) <= set(enc.layout.x + enc.layout.q)
-    result = None
-    doors = all(f.kind == "door" for f in enc.world.facts)
-    with progress.phase("B(K): lower bound, distances with unknown "
-                        + ("doors open" if doors else "facts favourable")):
-        optimistic = _distances(arena, arena.optimistic_moves, progress.layer)
-    bound = plain_distance(enc.world, enc.automaton)   # every B(K) is at most that
-    if doors:
-        fast = _at_start(arena, optimistic, start)
-        with progress.phase("B(K): upper bound, distances through moves that win"):
-            up = _at_start(arena, _distances(arena, _winning_where_standing(arena, winning),
-                                             progress.layer), start)
-        if fast.values == up.values and all(a == b for a, b in zip(fast.sets, up.sets)):
-            result = BestResponse(fast, "fact3", optimistic)
-        elif up.final == enc.invariant_knowledge:   # and at most the largest B_up
-            bound = up.values[-1] if bound is None else min(bound, up.values[-1])
-    if result is None:
-        inside = None if bound is None else _worth_following(optimistic, bound)
-        with progress.phase("B(K): forward layers over the knowledge gathered"):
-            result = BestResponse(_forward(arena, winning, initial, inside, progress.layer),
-                                  "forward", optimistic)
-    assert all(bdd.support(u) <= set(enc.knowledge_vars) for u in result.layers.sets)
-    return result
-
-
-def _distances(arena: SymbolicArena, moves, progress=None) -> Layers:
-    """The shortest distance to acceptance from every (x, q, K), with K a static parameter."""
-    return value_layers(arena, lambda c: arena.enc.accepting, [0], reveal="none", moves=moves,
-                        progress=progress)
-
-
-def _at_start(arena: SymbolicArena, dist: Layers, start) -> Layers:
-    """The distances from the start, over K alone."""
-    enc = arena.enc
-    over_k = Layers(false=enc.bdd.false)
-    previous = enc.bdd.false
-    for c, d in zip(dist.values, dist.sets):
-        u = enc.bdd.exist(list(enc.layout.x + enc.layout.q), d & start) & enc.invariant_knowledge
-        if u != previous:
-            over_k.values.append(c)
-            over_k.sets.append(u)
-            previous = u
-    return over_k
-
-
-def _winning_where_standing(arena: SymbolicArena, winning) -> dict:
-    """Per cost, the moves of T_opt(K) that win at (x, q, K_x), where K_x keeps of T_opt(K)
-    only the facts seen at x and at the start: a vertex the robot really reaches knows at least
-    that much, so by monotonicity these moves win there too."""
-    enc, bdd, world = arena.enc, arena.enc.bdd, arena.enc.world
-    L = enc.layout
-    at_start = set(world.revealed_at[world.start])
-    groups: dict[frozenset, object] = {}
-    for x in world.region_names:
-        seen = frozenset(at_start | set(world.revealed_at[x]))
-        groups[seen] = groups.get(seen, bdd.false) | enc.region(x)
-    result = {}
-    for w in arena.moves:
-        winning_moves = arena.into(winning, w, "all")
-        u = bdd.false
-        for seen, where in groups.items():
-            substitution = {}
-            for f in range(len(world.facts)):
-                if f in seen:   # known, with its optimistic value (open when unknown in K)
-                    substitution[L.known[f]] = bdd.true
-                    substitution[L.value[f][0]] = bdd.var(L.value[f][0]) | ~bdd.var(L.known[f])
-                else:
-                    substitution[L.known[f]] = bdd.false
-                    substitution[L.value[f][0]] = bdd.false
-            u |= where & bdd.let(substitution, winning_moves & where)
-        result[w] = u & enc.invariant_knowledge
-    return result
-
-
-def _worth_following(optimistic: Layers, bound):
-    """c -> the vertices a play that has cost c may pass on its way to a B(K) <= ``bound``:
-    g + d_opt(v) <= B(K), since the rest of the play is a path of a world compatible with the
-    knowledge at v, whose passages are among those d_opt takes."""
-    return lambda c: optimistic.at(bound - c)
-
-
-def _forward(arena: SymbolicArena, winning, initial, inside=None, progress=None) -> Layers:
-    enc, bdd = arena.enc, arena.enc.bdd
-    moves = {w: arena.into(winning, w, "all") for w in arena.moves}  # winning moves only
-    seed = initial & winning
-    reached = forward_layers(arena, seed, moves, inside, progress)
+    world, L = enc.world, enc.layout
+    assert bdd.support(winning) <= arena.current_vars
+    assert bdd.support(start) <= set(L.x + L.q)
+    moves, domain = world_moves(arena, winning)
+    done = bdd.exist(enc.knowledge_vars, enc.accepting) & domain
+    at_start = start & domain    # knowing exactly what the start shows
+    for f in range(len(world.facts)):
+        known = bdd.var(L.known[f])
+        at_start &= known if f in world.revealed_at[world.start] else ~known
+    bound = plain_distance(world, enc.automaton)
+    inside = None
+    if bound is not None:
+        near = distances_from_start(enc)
+        inside = lambda c: near(bound - c)  # noqa: E731
+    with progress.phase("B(K): layers over the worlds, the knowledge gathered in each"):
+        layers = world_layers(arena, done, moves, inside, stop=at_start,
+                              progress=progress.layer)
     result = Layers(false=bdd.false)
-    previous = bdd.false
-    for c, f in zip(reached.values, reached.sets):
-        ends = bdd.exist(list(enc.layout.x + enc.layout.q), f & enc.accepting)
-        u = _compatible_with(arena, ends)
-        if u != previous:
+    previous = bdd.false   # over C
+    for c, d in zip(layers.values, layers.sets):
+        here = bdd.exist(list(L.x + L.q + L.known), d & at_start)
+        if here != previous:
             result.values.append(c)
-            result.sets.append(u)
-            previous = u
-    return result
+            result.sets.append(result.final | _completed(enc, here & ~previous))
+            previous = here
+    assert all(bdd.support(u) <= set(enc.knowledge_vars) for u in result.sets)
+    return BestResponse(result, METHOD)
 
 
-def _compatible_with(arena: SymbolicArena, ends):
-    """{K : some K_u in ends agrees with K wherever both know a fact}, fact by fact in place."""
-    enc, bdd = arena.enc, arena.enc.bdd
-    L = enc.layout
-    u = ends
-    for f in range(len(enc.world.facts)):
-        k, values = L.known[f], list(L.value[f])
-        any_u = bdd.exist([k] + values, u)
-        unknown_u = bdd.exist(values, bdd.let({k: False}, u))
-        u = (~bdd.var(k) & any_u) | (bdd.var(k) & (u | unknown_u))
+def world_moves(arena: SymbolicArena, winning) -> tuple[dict, object]:
+    """The winning moves by cost over (x, q, S, C, x', q'), each taken at K = (S, C restricted
+    to S); and C's domain, every fact's code inside its domain whether known or not."""
+    enc, bdd, L = arena.enc, arena.enc.bdd, arena.enc.layout
+    domain = bdd.true
+    for f, fact in enumerate(enc.world.facts):
+        domain &= enc.below(L.value[f], len(fact.domain))
+    as_known = {v: bdd.var(v) & bdd.var(L.known[f])
+                for f in range(len(enc.world.facts)) for v in L.value[f]}
+    return ({w: bdd.let(as_known, arena.into(winning, w, "all")) & domain for w in arena.moves},
+            domain)
+
+
+def _completed(enc, worlds):
+    """{K : some completion of K is in ``worlds``} (a set over C in the value bits). A door
+    fact K does not know is taken open: the worlds are upward closed in opened doors, since a
+    door that opens only adds passages (Fact 3); any other fact is quantified."""
+    bdd, L = enc.bdd, enc.layout
+    opened, u = {}, worlds
+    for f, fact in enumerate(enc.world.facts):
+        if fact.kind == "door":
+            opened[L.value[f][0]] = bdd.var(L.value[f][0]) | ~bdd.var(L.known[f])
+    u = bdd.let(opened, u) if opened else u
+    for f, fact in enumerate(enc.world.facts):
+        if fact.kind != "door":
+            k = bdd.var(L.known[f])
+            u = bdd.ite(k, u, bdd.exist(list(L.value[f]), u))
     return u & enc.invariant_knowledge

@@ -29,28 +29,32 @@ from typing import TYPE_CHECKING
 from ..automaton import TaskAutomaton
 from ..model import Edge, World
 from .arena import SymbolicArena
+from .layers import Layers, value_layers
 
 if TYPE_CHECKING:  # best imports plain_distance from here
     from .best import BestResponse
 
 
-def envelope(arena: SymbolicArena, best: BestResponse, regret: bool) -> Optional[object]:
+def envelope(arena: SymbolicArena, best: BestResponse, optimistic: Callable[[], Layers],
+             regret: bool) -> Optional[object]:
     """P over (x, q, K) for the regret (``regret``) or the worst-case game; None where the
-    bounds do not hold (a hidden fact that is not a door)."""
+    bounds do not hold (a hidden fact that is not a door). ``optimistic()`` gives the layers
+    of d_opt (``optimistic_distances``), asked for only where the bounds hold."""
     enc, bdd = arena.enc, arena.enc.bdd
     world, dfa = enc.world, enc.automaton
     bound = plain_distance(world, dfa)
     if any(f.kind != "door" for f in world.facts) or bound is None:  # (None: not winnable)
         return None
+    d_opt = optimistic()
     levels = [(0, bdd.true)]
     if regret:
         bound -= min(best.value_of(enc.knowledge(k))
                      for k in world.reveal(world.no_knowledge, world.start))
         values, sets = best.values, best.layers.sets
         levels = [(b, u & ~sets[i - 1] if i else u) for i, (b, u) in enumerate(zip(values, sets))]
-    near = _within(enc, _distances(world, dfa, lambda e: True))
+    near = distances_from_start(enc)
     inside, previous = bdd.false, bdd.false
-    for c, d in zip(best.optimistic.values, best.optimistic.sets):
+    for c, d in zip(d_opt.values, d_opt.sets):
         # where d_opt = c: g0 <= bound + B(K) - c, built from small sets over K and over
         # (x, q) first, then one conjunction with the large ring (rooms 32 / 48: 3111 pairs of
         # values, each a conjunction with a large layer before)
@@ -62,8 +66,16 @@ def envelope(arena: SymbolicArena, best: BestResponse, regret: bool) -> Optional
     return inside & enc.invariant
 
 
-def _within(enc, g0: dict) -> Callable:
-    """t -> the (x, q) whose distance from the start is at most t."""
+def optimistic_distances(arena: SymbolicArena) -> Layers:
+    """d_opt(x, q, K): the distance to acceptance over the passages some completion of K has,
+    K a static parameter."""
+    return value_layers(arena, lambda c: arena.enc.accepting, [0], reveal="none",
+                        moves=arena.optimistic_moves)
+
+
+def distances_from_start(enc) -> Callable:
+    """t -> the (x, q) whose distance g0 from the start, every passage open, is at most t."""
+    g0 = _distances(enc.world, enc.automaton, lambda e: True)
     steps, sets, u = [], [], enc.bdd.false
     for (x, q), g in sorted(g0.items(), key=lambda item: item[1]):
         u |= enc.region(x) & enc.stage(q)

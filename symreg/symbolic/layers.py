@@ -1,8 +1,8 @@
 """Value-layered fixpoints (docs/design.md): a value function as sets D_c = {v : Val(v) <= c}.
 
-Costs are integers, so each layer is a least fixpoint over the layers before it, backward
-(``value_layers``: predecessors, the game's values) or forward (``forward_layers``:
-successors, the cost of reaching):
+Costs are integers, so each layer is a least fixpoint over the layers before it, through
+predecessors (``value_layers``: the game's values; ``world_layers``: the distances in every
+world at once, for B(K)):
 
     D_c = mu Z. D_prev | Term_c | U_{w>0} Pre_w(D_{c-w}) | Pre_0(Z)
 
@@ -10,8 +10,8 @@ Only values where something can change are visited: the terminal values, then c 
 layer value c that added vertices and each positive edge cost w. The iterates of each layer's
 fixpoint are kept (``ranks``): a vertex that enters at iterate j > 0 has a zero-cost move into
 iterate j - 1, so a strategy taken from them cannot loop on zero-cost cycles. Every set a
-function here returns is over (x, q, K) (strategies: and x'), which is asserted on the largest
-layer and on the strategy.
+function here returns is over (x, q, K) (strategies: and x'; ``world_layers``: (x, q, S, C) in
+the same variables), which is asserted on the largest layer and on the strategy.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ class Layers:
     values: list = field(default_factory=list)   # ascending, the values where D changes
     sets: list = field(default_factory=list)     # D_c for each value
     ranks: list = field(default_factory=list)    # per layer: the new vertices of each iterate
-    targets: list = field(default_factory=list)  # per layer: D_c seen from the mover
+    targets: list = field(default_factory=list)  # per layer: D_c seen from the mover (no rings)
     false: object = None
 
     def at(self, c):
@@ -73,16 +73,19 @@ def value_layers(arena: SymbolicArena, terminal: Callable, terminal_values: list
     return layers
 
 
-def forward_layers(arena: SymbolicArena, seed, moves, inside=None, progress=None) -> Layers:
-    """Forward: F_c = {vertices some play from ``seed`` through ``moves`` reaches with cost
-    <= c}, the environment revealing cooperatively (``arena.post``: any valid value of a fact
-    seen on arrival), F_c = mu Z. F_prev | seed | U_{w>0} Post_w(F_{c-w}) | Post_0(Z).
-    ``inside(c)``, where given, keeps of what cost c reaches only the vertices in it
-    (decreasing in c): the layers stop where it is empty."""
-    _assert_support(arena, [seed], arena.current_vars)
-    layers = _layered(arena, moves, lambda c: seed, [0], seen=lambda z: z,
-                      step=lambda z, w: arena.post(z, moves[w]), inside=inside,
-                      progress=progress, rings=True)
+def world_layers(arena: SymbolicArena, terminal, moves, inside=None, stop=None,
+                 progress=None) -> Layers:
+    """Backward, in every world at once: over (x, q, S, C), S the facts the robot knows and C
+    the world (``arena.seen_in_a_world``), D_c = {vertices from which ``moves`` reach
+    ``terminal`` with cost <= c}. The environment does not answer (C is fixed); arriving at a
+    region adds the facts seen there to S. ``inside(c)``, where given, keeps in D_c only the
+    vertices in it (decreasing in c): the layers stop where it is empty."""
+    bdd = arena.enc.bdd
+    layers = _layered(arena, moves, lambda c: terminal, [0],
+                      seen=lambda z: arena.enc.prime(arena.seen_in_a_world(z)),
+                      step=lambda target, w: bdd.and_exists(moves[w], target,
+                                                            arena.enc.next_vars),
+                      stop=stop, inside=inside, progress=progress, rings=True)
     _assert_support(arena, [layers.final], arena.current_vars)
     return layers
 
@@ -90,12 +93,12 @@ def forward_layers(arena: SymbolicArena, seed, moves, inside=None, progress=None
 def _layered(arena: SymbolicArena, moves, terminal: Callable, terminal_values: list,
              seen: Callable, step: Callable, stop=None, inside=None, progress=None,
              rings: bool = False) -> Layers:
-    """The layering both directions share: ``step(seen(D), w)`` is what a cost-w move adds
+    """The layering both functions share: ``step(seen(D), w)`` is what a cost-w move adds
     from layer D, kept only ``inside(c)`` where given. Only values where something can change
     are visited: the terminal values, then c + w for each value c that added vertices and
-    each positive edge cost w. ``rings``: ``step`` distributes over union (an image), so
-    layer c steps only the vertices that entered at exactly c - w; the others were stepped at
-    their own value plus w."""
+    each positive edge cost w. ``rings``: ``step`` and ``seen`` distribute over union (an
+    image), so layer c steps only the vertices that entered at exactly c - w; the others were
+    stepped at their own value plus w (and no layer is kept seen from the mover)."""
     bdd = arena.enc.bdd
     positive = [w for w in sorted(moves) if w > 0]
     layers = Layers(false=bdd.false)
@@ -114,7 +117,7 @@ def _layered(arena: SymbolicArena, moves, terminal: Callable, terminal_values: l
         z = terminal(c)
         for w in positive:
             if rings and c - w in entered:
-                z |= step(entered[c - w], w)
+                z |= step(seen(entered[c - w]), w)
             elif not rings:
                 i = bisect.bisect_right(layers.values, c - w)
                 if i:
@@ -131,7 +134,8 @@ def _layered(arena: SymbolicArena, moves, terminal: Callable, terminal_values: l
         layers.values.append(c)
         layers.sets.append(z)
         layers.ranks.append(ranks)
-        layers.targets.append(seen(z))
+        if not rings:
+            layers.targets.append(seen(z))
         d = z
         if progress:
             progress(c)
