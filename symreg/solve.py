@@ -26,15 +26,18 @@ ENGINES = ("auto", "symbolic", "search", "explicit")
 def make_engine(spec: Spec, engine: str = "auto", backend: str = "cudd",
                 progress: Progress = SILENT, max_memory: Optional[int] = None,
                 reorder: bool = False) -> Engine:
-    """The engine for a spec. ``auto`` is the search engine (where hidden facts are few in a
-    large map, or a one-way door may trap the robot, as a first try within a budget, then the
-    symbolic engine: ``search.dense``).
+    """The engine for a spec. ``auto`` is the symbolic engine where a one-way door may trap
+    the robot (``search.one_way``), else the search engine: where hidden facts are few in a
+    large map as a first try within a budget, then the symbolic engine (``search.dense``).
     ``max_memory`` is in bytes (CUDD's limit for the symbolic engine, the process's resident
     size for the search engine); ``backend`` and ``reorder`` concern BDDs only."""
     if engine == "auto":
-        from .search import FIRST_TRY, SearchEngine, dense
-        return SearchEngine(spec, backend=backend, progress=progress, max_memory=max_memory,
-                            budget=None if dense(spec.world) else FIRST_TRY)
+        from .search import FIRST_TRY, SearchEngine, dense, one_way
+        if one_way(spec.world):
+            engine = "symbolic"
+        else:
+            return SearchEngine(spec, backend=backend, progress=progress, max_memory=max_memory,
+                                budget=None if dense(spec.world) else FIRST_TRY)
     if engine == "explicit":
         from .explicit import ExplicitEngine
         return ExplicitEngine(spec)

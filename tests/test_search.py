@@ -190,11 +190,13 @@ def test_binding_patterns_and_paper():
     assert paper.claimed_regret == ExplicitEngine(door).solve("paper").claimed_regret
 
 
-def test_auto_runs_the_search_within_a_first_try_where_facts_are_sparse():
+def test_auto_by_structure():
+    """auto: the symbolic layers where a door is one-way, the search to the end where hidden
+    facts are dense, a first try of it where they are sparse in a large map."""
     small = parse(to_srg(patterns(4, 3, 0)), "grid")
     assert make_engine(small).name == "search" and make_engine(small).budget is None
     one_way = parse(BINDING["trap"], "trap")   # a one-way door: B is a search of its own
-    assert make_engine(one_way).budget == FIRST_TRY
+    assert make_engine(one_way).name == "symbolic"
     sparse = city(12, 2, 0)
     assert make_engine(parse(to_srg(sparse), "city")).budget == FIRST_TRY
 

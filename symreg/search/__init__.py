@@ -45,19 +45,24 @@ EVALUATION_BUDGET = 50_000_000
 takes over (each new knowledge there may cost a distance over the product graph)."""
 
 
-def dense(world: World) -> bool:
-    """Where the search is the engine to run to the end: every door is two-way (a one-way door
-    into a room that may trap the robot makes B a search of its own: corridor rooms with one-way
-    doors take the layers 37 s, the search over 120 s) and at least one passage in ten is
-    gated by a hidden fact, or the map is small. ``--engine auto`` runs the search there;
-    elsewhere it first tries the search within ``FIRST_TRY`` tests, then the symbolic layers,
-    which do not mind facts that do not matter (BENCHMARKS.md, seventh pass: 32x32 cities with
-    120 doors, 6 % of their streets, take the search 0.15-4.4 s by seed, the layers 2.6 and
-    5.5 s on seeds 1 and 0; a 24x24 city with 66 doors, seed 0, the search 4.4 s and the
-    layers 2.7 s)."""
+def one_way(world: World) -> bool:
+    """Some door is one-way: it may let the robot into a room it cannot leave, so the winning
+    restriction may bind and the search's B is a search of its own. ``--engine auto`` runs the
+    symbolic layers there, which value every world at once (BENCHMARKS.md, eighth pass:
+    corridor rooms 32 / 48 take them 3.7-5.9 s, the search over 400 s; rooms 16 / 24 the
+    layers 0.36 s, a first try of the search before them 0.76 s)."""
     doors = {(e.source, e.target, e.door) for e in world.edges if e.door is not None}
-    if any((t, s, d) not in doors for s, t, d in doors):
-        return False
+    return any((t, s, d) not in doors for s, t, d in doors)
+
+
+def dense(world: World) -> bool:
+    """Where the search is the engine to run to the end (doors two-way): at least one passage
+    in ten is gated by a hidden fact, or the map is small. ``--engine auto`` runs the search
+    there; elsewhere it first tries the search within ``FIRST_TRY`` tests, then the symbolic
+    layers, which do not mind facts that do not matter (BENCHMARKS.md, seventh pass: 32x32
+    cities with 120 doors, 6 % of their streets, take the search 0.15-4.4 s by seed, the layers
+    2.6 and 5.5 s on seeds 1 and 0; a 24x24 city with 66 doors, seed 0, the search 4.4 s and
+    the layers 2.7 s)."""
     return 10 * len(world.gates) >= len(world.edges) or len(world.regions) <= 64
 
 
