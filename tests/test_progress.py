@@ -49,7 +49,8 @@ def test_every_phase_of_the_case_study_advances():
     phases = recorded(load(FIREFIGHTING))
     names = [p["name"] for p in phases]
     assert names[:2] == ["winning region: attractor",
-                         "B(K): lower bound, distances with unknown doors open"]
+                         "B(K): layers over the worlds, the knowledge gathered in each"]
+    assert "envelope: distances with unknown doors open" in names
     assert "exact strategy: regret layers" in names and "paper strategy: Algorithm 1" in names
     for p in phases:
         if p["name"] != "evaluation: the strategy's vertices" or p["rounds"]:

@@ -121,9 +121,9 @@ class SymbolicEngine:
         if method in ("exact", "worst-case"):
             terminal, values = (self.regret_terminal() if method == "exact"
                                 else self._cost_terminal())
+            inside = (envelope(self.arena, self.best, lambda: self.optimistic,
+                               regret=method == "exact") if self.use_envelope else None)
             with phase:
-                inside = (envelope(self.arena, self.best, lambda: self.optimistic,
-                                   regret=method == "exact") if self.use_envelope else None)
                 if inside is None:
                     moves, within = self.arena.moves, terminal
                 else:
@@ -159,7 +159,7 @@ class SymbolicEngine:
     def optimistic(self) -> Layers:
         """d_opt, for the envelope: computed once, where it is asked for."""
         with self.progress.phase("envelope: distances with unknown doors open"):
-            return optimistic_distances(self.arena)
+            return optimistic_distances(self.arena, self.progress.layer)
 
     def _tie_broken(self, layers, tie_break: str):
         """Among the strategies that take a move attaining the layers' value at every vertex

@@ -26,8 +26,6 @@ from .arena import SymbolicArena
 from .envelope import distances_from_start, plain_distance
 from .layers import Layers, world_layers
 
-METHOD = "completions"
-
 
 @dataclass
 class BestResponse:
@@ -76,7 +74,7 @@ def best_response(arena: SymbolicArena, winning, start, progress: Progress = SIL
             result.sets.append(result.final | _completed(enc, here & ~previous))
             previous = here
     assert all(bdd.support(u) <= set(enc.knowledge_vars) for u in result.sets)
-    return BestResponse(result, METHOD)
+    return BestResponse(result, "completions")
 
 
 def world_moves(arena: SymbolicArena, winning) -> tuple[dict, object]:

@@ -49,7 +49,12 @@ class Layout:
 
     def assignment(self, region: int, stage: int, knowledge: Knowledge) -> dict[str, bool]:
         """A vertex as values of the current-state variables (for cofactors)."""
-        values = _bit_values(self.x, region) | _bit_values(self.q, stage)
+        return (_bit_values(self.x, region) | _bit_values(self.q, stage)
+                | self.knowledge_assignment(knowledge))
+
+    def knowledge_assignment(self, knowledge: Knowledge) -> dict[str, bool]:
+        """A knowledge as values of the known and value bits (an unknown fact has code 0)."""
+        values = {}
         for f, v in enumerate(knowledge):
             values[self.known[f]] = v is not None
             values |= _bit_values(self.value[f], v or 0)
@@ -140,14 +145,10 @@ class Encoding:
         return self.bdd.var(self.layout.known[f]) & self.code(self.layout.value[f], value)
 
     def knowledge(self, k: Knowledge):
-        u = self.bdd.true
-        for f, v in enumerate(k):
-            u &= (~self.bdd.var(self.layout.known[f]) & self.code(self.layout.value[f], 0)
-                  if v is None else self.fact_is(f, v))
-        return u
+        return self.bdd.cube(self.layout.knowledge_assignment(k))  # one call, not one per fact
 
     def vertex(self, x: str, q: int, k: Knowledge):
-        return self.region(x) & self.stage(q) & self.knowledge(k)
+        return self.bdd.cube(self.assignment(x, q, k))
 
     def assignment(self, x: str, q: int, k: Knowledge) -> dict[str, bool]:
         return self.layout.assignment(self.world.region_index[x], q, k)

@@ -66,11 +66,11 @@ def envelope(arena: SymbolicArena, best: BestResponse, optimistic: Callable[[], 
     return inside & enc.invariant
 
 
-def optimistic_distances(arena: SymbolicArena) -> Layers:
+def optimistic_distances(arena: SymbolicArena, progress=None) -> Layers:
     """d_opt(x, q, K): the distance to acceptance over the passages some completion of K has,
     K a static parameter."""
     return value_layers(arena, lambda c: arena.enc.accepting, [0], reveal="none",
-                        moves=arena.optimistic_moves)
+                        moves=arena.optimistic_moves, progress=progress)
 
 
 def distances_from_start(enc) -> Callable:
