@@ -29,7 +29,7 @@ class Layers:
     values: list = field(default_factory=list)   # ascending, the values where D changes
     sets: list = field(default_factory=list)     # D_c for each value
     ranks: list = field(default_factory=list)    # per layer: the new vertices of each iterate
-    targets: list = field(default_factory=list)  # per layer: D_c seen from the mover (no rings)
+    targets: list = field(default_factory=list)  # per layer: D_c seen from the mover
     false: object = None
 
     def at(self, c):
@@ -85,26 +85,24 @@ def world_layers(arena: SymbolicArena, terminal, moves, inside=None, stop=None,
                       seen=lambda z: arena.enc.prime(arena.seen_in_a_world(z)),
                       step=lambda target, w: bdd.and_exists(moves[w], target,
                                                             arena.enc.next_vars),
-                      stop=stop, inside=inside, progress=progress, rings=True)
+                      stop=stop, inside=inside, progress=progress)
     _assert_support(arena, [layers.final], arena.current_vars)
     return layers
 
 
 def _layered(arena: SymbolicArena, moves, terminal: Callable, terminal_values: list,
-             seen: Callable, step: Callable, stop=None, inside=None, progress=None,
-             rings: bool = False) -> Layers:
+             seen: Callable, step: Callable, stop=None, inside=None, progress=None) -> Layers:
     """The layering both functions share: ``step(seen(D), w)`` is what a cost-w move adds
     from layer D, kept only ``inside(c)`` where given. Only values where something can change
     are visited: the terminal values, then c + w for each value c that added vertices and
-    each positive edge cost w. ``rings``: ``step`` and ``seen`` distribute over union (an
-    image), so layer c steps only the vertices that entered at exactly c - w; the others were
-    stepped at their own value plus w (and no layer is kept seen from the mover)."""
+    each positive edge cost w. (Stepping only the vertices that entered at c - w, which an
+    image allows, was measured: the layers over the worlds of the 8x8 city with 49 doors took
+    90 s so, and 8.5 s stepping whole layers.)"""
     bdd = arena.enc.bdd
     positive = [w for w in sorted(moves) if w > 0]
     layers = Layers(false=bdd.false)
     heap = sorted(set(terminal_values))
     done = set()
-    entered = {}    # rings: value -> the vertices that entered at it
     d = bdd.false
     while heap:
         c = heapq.heappop(heap)
@@ -116,12 +114,9 @@ def _layered(arena: SymbolicArena, moves, terminal: Callable, terminal_values: l
             break
         z = terminal(c)
         for w in positive:
-            if rings and c - w in entered:
-                z |= step(seen(entered[c - w]), w)
-            elif not rings:
-                i = bisect.bisect_right(layers.values, c - w)
-                if i:
-                    z |= step(layers.targets[i - 1], w)
+            i = bisect.bisect_right(layers.values, c - w)
+            if i:
+                z |= step(layers.targets[i - 1], w)
         z = d | (z & keep)
         ranks = [z & ~d]
         if 0 in moves:
@@ -129,13 +124,10 @@ def _layered(arena: SymbolicArena, moves, terminal: Callable, terminal_values: l
             ranks += added[1:]
         if z == d:
             continue
-        if rings:
-            entered[c] = ranks[0] if len(ranks) == 1 else z & ~d
         layers.values.append(c)
         layers.sets.append(z)
         layers.ranks.append(ranks)
-        if not rings:
-            layers.targets.append(seen(z))
+        layers.targets.append(seen(z))
         d = z
         if progress:
             progress(c)
