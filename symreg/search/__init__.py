@@ -49,8 +49,8 @@ def one_way(world: World) -> bool:
     """Some door is one-way: it may let the robot into a room it cannot leave, so the winning
     restriction may bind and the search's B is a search of its own. ``--engine auto`` runs the
     symbolic layers there, which value every world at once (BENCHMARKS.md, eighth pass:
-    corridor rooms 32 / 48 take them 3.7-5.9 s, the search over 400 s; rooms 16 / 24 the
-    layers 0.36 s, a first try of the search before them 0.76 s)."""
+    corridor rooms 32 / 48 take them 5.9 s, the search over 400 s; rooms 16 / 24 the layers
+    0.36 s, a first try of the search before them 0.76 s)."""
     doors = {(e.source, e.target, e.door) for e in world.edges if e.door is not None}
     return any((t, s, d) not in doors for s, t, d in doors)
 
