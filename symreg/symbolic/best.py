@@ -53,10 +53,8 @@ def best_response(arena: SymbolicArena, winning, start, progress: Progress = SIL
     assert bdd.support(start) <= set(L.x + L.q)
     moves, domain = world_moves(arena, winning)
     done = bdd.exist(enc.knowledge_vars, enc.accepting) & domain
-    at_start = start & domain    # knowing exactly what the start shows
-    for f in range(len(world.facts)):
-        known = bdd.var(L.known[f])
-        at_start &= known if f in world.revealed_at[world.start] else ~known
+    at_start = start & domain & bdd.cube({   # knowing exactly what the start shows
+        L.known[f]: f in world.revealed_at[world.start] for f in range(len(world.facts))})
     bound = plain_distance(world, enc.automaton)
     inside = None
     if bound is not None:
@@ -92,14 +90,12 @@ def world_moves(arena: SymbolicArena, winning) -> tuple[dict, object]:
 
 def _completed(enc, worlds):
     """{K : some completion of K is in ``worlds``} (a set over C in the value bits). A door
-    fact K does not know is taken open: the worlds are upward closed in opened doors, since a
-    door that opens only adds passages (Fact 3); any other fact is quantified."""
+    fact K does not know is taken open (its one bit set): the worlds are upward closed in
+    opened doors, since a door that opens only adds passages (Fact 3); any other fact is
+    quantified."""
     bdd, L = enc.bdd, enc.layout
-    opened, u = {}, worlds
-    for f, fact in enumerate(enc.world.facts):
-        if fact.kind == "door":
-            opened[L.value[f][0]] = bdd.var(L.value[f][0]) | ~bdd.var(L.known[f])
-    u = bdd.let(opened, u) if opened else u
+    u = bdd.let({L.value[f][0]: bdd.var(L.value[f][0]) | ~bdd.var(L.known[f])
+                 for f, fact in enumerate(enc.world.facts) if fact.kind == "door"}, worlds)
     for f, fact in enumerate(enc.world.facts):
         if fact.kind != "door":
             k = bdd.var(L.known[f])
