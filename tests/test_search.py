@@ -79,14 +79,14 @@ def test_metric_costs_dense_doors(world):
     check_against_explicit(world)
 
 
-@pytest.mark.parametrize("way", ["astar", "few rows"])
+@pytest.mark.parametrize("setting", [("WHOLE_GRAPH", 0), ("ROWS", 2), ("ROW_ENTRIES", 1)])
 @settings(max_examples=60, **SETTINGS)
 @given(worlds(max_regions=6, max_doors=5, patterns=False, max_cost=30, chain=True))
-def test_distances_by_astar_and_with_few_rows_kept(way, world):
-    """Large product graphs get their distances by an A* per state, small ones rows, the oldest
-    dropped past ``ROWS``. Forced on small worlds, each gives the explicit engine's answers."""
+def test_distances_by_astar_and_with_few_rows_kept(setting, world):
+    """Large product graphs get d_pess by an A* per state, small ones rows; d_opt is rows
+    everywhere, the oldest dropped past ``ROWS`` rows or ``ROW_ENTRIES`` states. Forced on
+    small worlds, each gives the explicit engine's answers."""
     import symreg.search.bounds as bounds
-    setting = ("WHOLE_GRAPH", 0) if way == "astar" else ("ROWS", 2)
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(bounds, *setting)
         check_against_explicit(world)

@@ -5,8 +5,8 @@
 ``known`` holds every atom of each known fact, ``opened`` its true ones. A passage exists under
 the atoms of its gate (``gate``, a mask; 0 for a passage that exists in every world), so every
 distance is one to acceptance over the passages whose gate meets a set of usable atoms, memoised
-per such set (whole product graph at once when small, else an A* per state). A product state
-``s = x * |Q| + q`` pairs a region with a task stage.
+per such set (d_opt as rows of every state at once; d_pess so where the graph is small, else an
+A* per state). A product state ``s = x * |Q| + q`` pairs a region with a task stage.
 
 - ``optimistic(closed, s)``: over every passage some completion of K has (for doors, T_opt(K),
   where every door K does not know is open); it depends only on the atoms known false;
@@ -34,16 +34,19 @@ from ..model import CLOSED, OPEN, World
 
 INF = float("inf")
 WHOLE_GRAPH = 1024
-"""Product graphs up to this many states get every state's distance per usable-door set at
-once, by inserting doors into a known set; larger ones an A* per queried state. Measured side by
-side (CPU s, search engine, exact): 6x6 city with 22 doors 0.17 against 0.56 by A*, 8x8 with 49
-28.5 both, corridor rooms 16/24 6.7 against 4.5; a 32x32 city (3072 states) by A* 0.05 s."""
+"""Product graphs up to this many states get d_pess too as rows (every state at once, by
+inserting atoms into a known set); larger ones an A* per queried state. Measured side by side
+(CPU s, search engine, exact): 6x6 city with 22 doors 0.17 against 0.56 by A*, 8x8 with 49
+28.5 both, corridor rooms 16/24 6.7 against 4.5. d_opt is always rows (``_rows``)."""
 
 
 ROWS = 1 << 20
-"""Rows kept at most (small product graphs), the oldest dropped first: they are most of the
-search's memory (9x9 city with 64 doors, seed 3: 1.1 M rows, 1.6 of its 2.1 GB; 10x10 with 81
-passed 20 GB)."""
+"""Rows kept at most, the oldest dropped first: they are most of the search's memory (9x9 city
+with 64 doors, seed 3: 1.1 M rows, 1.6 of its 2.1 GB; 10x10 with 81 passed 20 GB)."""
+
+ROW_ENTRIES = 1 << 29
+"""And at most this many states in all the rows kept (6 bytes each): the bound for large
+product graphs (a 32x32 city with 120 doors has 4096 states and keeps 40 k rows)."""
 
 
 class Distances:
@@ -100,8 +103,10 @@ class Distances:
                 for a in range(gate.bit_length()):
                     if (gate >> a) & 1:
                         self.atom_back[a].append((s, p, w))
-        self._graphs: dict[int, object] = {}   # usable atoms -> distances (rows, or A*'s memo)
+        self._rows: dict[int, tuple] = {}      # usable atoms -> (distance row, next-region row)
         self._kept: deque[int] = deque()        # the rows' masks, oldest first
+        self._most = max(1, min(ROWS, ROW_ENTRIES // len(self.back)))
+        self._memos: dict[int, dict] = {}      # usable atoms -> A*'s memo (large graphs, d_pess)
         far = sum(w for edges in self.out for _, w, _ in edges) * nq + 1
         self.far = far if far < 2**31 else None  # no distance reaches it: a row's INF
         self.unreached = self.far or INF
@@ -137,8 +142,12 @@ class Distances:
         return self.x0 * self.nq + self.q0
 
     def optimistic(self, closed: int, s: int) -> float:
-        """d_opt(K) at s, for the K whose atoms known false are ``closed``."""
-        return self._at(self.all_atoms & ~closed, s)[0]
+        """d_opt(K) at s, for the K whose atoms known false are ``closed``: from rows in every
+        graph. Its masks miss few atoms, and inserting one atom into a near-full set mostly
+        shortens nothing, so most rows share their lists (32x32 city with 120 doors, seed 0,
+        side by side: the search 6.4 s with an A* per state, 3.9 s so)."""
+        d = self._table(self.all_atoms & ~closed)[0][s]
+        return INF if d == self.far else d
 
     def pessimistic(self, opened: int, s: int) -> float:
         """d_pess(K) at s, for the K whose atoms known true are ``opened`` (a pattern K does
@@ -160,37 +169,35 @@ class Distances:
         if d == INF:
             return None
         x, q = divmod(s, self.nq)
+        h, nq, step = self.heuristic, self.nq, self.step[q]
         return min((t for t, w, gate in self.out[x] if w and (not gate or opened & gate)
-                    and w + self._at(opened, t * self.nq + self.step[q][t])[0] == d),
-                   default=None)
+                    and w + h[t * nq + step[t]] <= d    # (no distance asked where it cannot)
+                    and w + self._at(opened, t * nq + step[t])[0] == d), default=None)
 
     def gate(self, s: int, t: int) -> int:
         """The gate of the passage from s's region to region t."""
         return self.gates[s // self.nq][t]
 
-    def _next(self, usable: int):
-        """The next region at every state over the passages whose gate meets ``usable``,
-        indexable by state: one row where the graph is small, else the A* per state. (The
-        closing refinement follows optimistic paths state by state: on 9x9 with 64 doors, seed
-        3, 25 M such steps; side by side, the search took 164 s looking each one up, 103 s
-        so.)"""
-        return self._column(usable, 1)
-
-    def _row(self, usable: int):
-        """The distance at every state, as ``_next``; below ``self.unreached`` where finite."""
-        return self._column(usable, 0)
-
-    def _column(self, usable: int, i: int):
+    def _sure_next(self, opened: int):
+        """The sure-edge plan's next region at every state, indexable by state: one row where
+        the graph is small, else the A* per state."""
         if len(self.back) <= WHOLE_GRAPH:
-            return (self._graphs.get(usable) or self._whole(usable))[i]
-        return _Column(self, usable, i)
+            return self._table(opened)[1]
+        return _Next(self, opened)
+
+    def _table(self, usable: int) -> tuple:
+        """(distance, next region) rows over the passages whose gate meets ``usable``; a
+        distance below ``self.unreached`` is finite. (The closing refinement follows
+        optimistic paths state by state: on 9x9 with 64 doors, seed 3, 25 M such steps; side
+        by side, the search took 164 s looking each one up, 103 s so.)"""
+        return self._rows.get(usable) or self._whole(usable)
 
     def blocking(self, known: int, closed: int, s: int) -> int:
         """The atoms known false in a refinement of K that shuts each gated passage of the
         optimistic path from s whose fact K does not know: the door closed, the pattern at its
         lowest value without the passage."""
         extra, nq, gates, step, owner = 0, self.nq, self.gates, self.step, self.owner
-        following, accepting = self._next(self.all_atoms & ~closed), self.accepting
+        following, accepting = self._table(self.all_atoms & ~closed)[1], self.accepting
         x, q = divmod(s, nq)
         while q not in accepting:
             t = following[x * nq + q]
@@ -206,38 +213,39 @@ class Distances:
         return extra
 
     def _from_start(self, closed: int) -> float:
-        """d_opt(K) at the start alone: from the row where the search made one, else by an
-        A* that keeps nothing. B(K) is asked at every end of a strategy's plays, mostly for
+        """d_opt(K) at the start alone: from rows where the search made one or the graph is
+        large (d_opt is rows there too), else by an A* that keeps nothing. B(K) is asked at every end of a strategy's plays, mostly for
         knowledges whose rows nothing else needs (8x8 city with 49 doors, seed 3: valuing the
         search's strategy up to 40 k vertices takes 17 s with rows, 3-8 s so)."""
         usable = self.all_atoms & ~closed
-        if len(self.back) > WHOLE_GRAPH or usable in self._graphs:
+        if len(self.back) > WHOLE_GRAPH or usable in self._rows:
             return self.optimistic(closed, self.start)
         return self._astar({}, self.start, usable)[0]
 
-    def _at(self, usable: int, s: int) -> tuple[float, int]:
-        """(distance to acceptance, next region) at s over the passages whose gate meets
-        ``usable``: small product graphs get every state at once, large ones an A* per state."""
-        entry = self._graphs.get(usable)
+    def _at(self, opened: int, s: int) -> tuple[float, int]:
+        """(d_pess, the plan's next region) at s for the atoms known true ``opened``: small
+        product graphs get every state at once, large ones an A* per state (there its masks
+        have few atoms, and an atom inserted into them shortens paths from far around: on the
+        32x32 city, seed 0, valuing the search's strategy took 2.4 s with rows, 0.34 s so)."""
         if len(self.back) <= WHOLE_GRAPH:
-            if entry is None:
-                entry = self._whole(usable)
-            d = entry[0][s]
-            return INF if d == self.far else d, entry[1][s]
-        if entry is None:
-            entry = self._graphs[usable] = {}
-        return self._astar(entry, s, usable)
+            dist, nxt = self._table(opened)
+            d = dist[s]
+            return INF if d == self.far else d, nxt[s]
+        memo = self._memos.get(opened)
+        if memo is None:
+            memo = self._memos[opened] = {}
+        return self._astar(memo, s, opened)
 
     def _whole(self, usable: int) -> tuple[list, list]:
         """Every state's distance with the atoms ``usable``: from the nearest mask already
         known that has a subset of them (dropping lowest atoms first), by inserting the missing
         atoms one at a time (distances only fall: a Dijkstra from the improved states)."""
         chain = [usable]
-        while chain[-1] and chain[-1] not in self._graphs:
+        while chain[-1] and chain[-1] not in self._rows:
             chain.append(chain[-1] & (chain[-1] - 1))
-        if chain[-1] not in self._graphs:
-            self._keep(0, self._rows(*self._backward(0)))
-        dist, nxt = self._graphs[chain.pop()]
+        if chain[-1] not in self._rows:
+            self._keep(0, self._compact(*self._backward(0)))
+        dist, nxt = self._rows[chain.pop()]
         nq, back, pop, push = self.nq, self.back, heapq.heappop, heapq.heappush
         while chain:
             mask = chain.pop()
@@ -265,12 +273,12 @@ class Distances:
         return dist, nxt
 
     def _keep(self, mask: int, rows: tuple) -> None:
-        self._graphs[mask] = rows
+        self._rows[mask] = rows
         self._kept.append(mask)
-        if len(self._kept) > ROWS:
-            self._graphs.pop(self._kept.popleft(), None)
+        if len(self._kept) > self._most:
+            self._rows.pop(self._kept.popleft(), None)
 
-    def _rows(self, dist: list, nxt: list):
+    def _compact(self, dist: list, nxt: list):
         """A distance row and a next-region row as machine integers where every distance fits
         (the rows per usable-atom set are most of the search's memory: half of it so)."""
         if self.far is None:
@@ -360,7 +368,7 @@ class Distances:
         nq, owner = self.nq, self.owner
         s = self.start
         possible = usable = self.all_atoms & ~closed
-        following = self._next(usable)
+        following = self._table(usable)[1]
         while s % nq not in self.accepting:
             t = following[s]
             if t < 0:
@@ -424,7 +432,7 @@ class Distances:
         for (s, opened), (u, _) in zip(play, play[1:]):
             doors |= self.gate(s, u // nq)
             if self.plain[u] == INF:        # the check knew what the robot knew before it
-                following = self._next(opened)
+                following = self._sure_next(opened)
                 while u % nq not in self.accepting:
                     t = following[u]
                     doors |= self.gate(u, t)
@@ -467,7 +475,7 @@ class Distances:
         state that is a mask with more atoms allows every move a subset allows, so a state
         settled at s prunes every later one at s with a subset of its atoms (each later one
         costs at least as much: same heuristic; corridor rooms 32 / 48: B 1.4x faster)."""
-        nq, h, far = self.nq, self._row(self.all_atoms & ~closed), self.unreached
+        nq, h, far = self.nq, self._table(self.all_atoms & ~closed)[0], self.unreached
         pushed = itertools.count()      # a parent is never compared
         heap = [(h[s], 0, s, first, next(pushed), None) for s, first in firsts if h[s] < far]
         heapq.heapify(heap)
@@ -537,11 +545,11 @@ class Distances:
                      for f in range(len(self.world.facts)))
 
 
-class _Column:
-    """The distance (i = 0) or next region (i = 1) per state by the A*, on a large graph."""
+class _Next:
+    """The sure-edge plan's next region per state by the A*, on a large graph."""
 
-    def __init__(self, dist: Distances, usable: int, i: int):
-        self.dist, self.usable, self.i = dist, usable, i
+    def __init__(self, dist: Distances, opened: int):
+        self.dist, self.opened = dist, opened
 
     def __getitem__(self, s: int):
-        return self.dist._at(self.usable, s)[self.i]
+        return self.dist._at(self.opened, s)[1]
