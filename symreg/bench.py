@@ -384,8 +384,9 @@ def summarize(rows: list[dict]) -> list[dict]:
         s["ties"] = ",".join(sorted({r["ties"] for r in ok if r.get("ties")})) or None
         loads = [r["load_avg"] for r in runs if r.get("load_avg") is not None]
         s["max_load"] = max(loads) if loads else None
-        s["regrets"] = [r.get("regret") if r["status"] == "ok" else None
-                        for r in sorted(runs, key=lambda r: r["seed"])]
+        s["regret_of"] = {r["seed"]: r.get("regret") if r["status"] == "ok" else None
+                          for r in runs}
+        s["regrets"] = [s["regret_of"][seed] for seed in sorted(s["regret_of"])]
         out.append(s)
     return out
 
@@ -447,12 +448,20 @@ def _versus(summary: list[dict]) -> str:
                                             for e in engines if e in row)
         cells = [_seconds(row[e]["median_seconds"], row[e]["timeout"]) if e in row else "-"
                  for e in engines]
-        regrets = [s["regrets"] for s in row.values()]
-        same = ("n/a" if any(None in r for r in regrets) else
-                "yes" if all(r == regrets[0] for r in regrets) else "NO")
+        same = _same_regrets(list(row.values()))
         lines.append(f"| {family} | {size} | {doors} | x{scale} | {method} | "
                      + " | ".join(cells) + f" | {same} |")
     return "\n".join(lines) + "\n" if len(lines) > 2 else ""
+
+
+def _same_regrets(summaries: list[dict]) -> str:
+    """Whether the engines found the same regret on every seed they all ran ("n/a": none,
+    or one of them did not finish on one)."""
+    common = sorted(set.intersection(*(set(s["regret_of"]) for s in summaries)))
+    regrets = [[s["regret_of"][seed] for seed in common] for s in summaries]
+    if not common or any(None in r for r in regrets):
+        return "n/a"
+    return "yes" if all(r == regrets[0] for r in regrets) else "NO"
 
 
 def _method(s: dict) -> str:

@@ -150,6 +150,15 @@ def test_engines_that_applied_different_tie_breaks_share_a_versus_row():
             "| 0.15 | 0.15 | yes |") in table
 
 
+def test_engines_run_on_different_seeds_compare_the_seeds_they_share():
+    """One engine run on seed 0 only (a slow one), another on seeds 0-2: their regrets are
+    compared on seed 0, where a disagreement still shows."""
+    rows = [_row(seed, "symbolic", 0.1, regret=7 if seed < 2 else 1) for seed in range(3)]
+    assert "| 0.10 | 0.10 | yes |" in markdown(rows + [_row(0, "search", 0.1, regret=7)])
+    assert "| 0.10 | 0.10 | NO |" in markdown(rows + [_row(0, "search", 0.1, regret=6)])
+    assert "| 0.10 | >10 | n/a |" in markdown(rows + [_row(0, "search", 0, status="timeout")])
+
+
 def test_run_lines_read_as_english():
     from symreg.bench import describe
     row = {"family": "city", "size": 2, "doors": 1, "seed": 0, "engine": "symbolic",
