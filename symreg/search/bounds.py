@@ -37,7 +37,8 @@ WHOLE_GRAPH = 1024
 """Product graphs up to this many states get d_pess too as rows (every state at once, by
 inserting atoms into a known set); larger ones an A* per queried state. Measured side by side
 (CPU s, search engine, exact): 6x6 city with 22 doors 0.17 against 0.56 by A*, 8x8 with 49
-28.5 both, corridor rooms 16/24 6.7 against 4.5. d_opt is always rows (``_rows``)."""
+28.5 both, corridor rooms 16/24 6.7 against 4.5. d_opt is rows on every graph
+(``Distances.optimistic``)."""
 
 
 ROWS = 1 << 20
@@ -46,7 +47,8 @@ with 64 doors, seed 3: 1.1 M rows, 1.6 of its 2.1 GB; 10x10 with 81 passed 20 GB
 
 ROW_ENTRIES = 1 << 29
 """And at most this many states in all the rows kept (6 bytes each): the bound for large
-product graphs (a 32x32 city with 120 doors has 4096 states and keeps 40 k rows)."""
+product graphs (a 32x32 city with 120 doors has 4096 states, so at most 131 k rows; seed 0
+makes about 40 k)."""
 
 
 class Distances:
@@ -214,9 +216,10 @@ class Distances:
 
     def _from_start(self, closed: int) -> float:
         """d_opt(K) at the start alone: from rows where the search made one or the graph is
-        large (d_opt is rows there too), else by an A* that keeps nothing. B(K) is asked at every end of a strategy's plays, mostly for
-        knowledges whose rows nothing else needs (8x8 city with 49 doors, seed 3: valuing the
-        search's strategy up to 40 k vertices takes 17 s with rows, 3-8 s so)."""
+        large, else by an A* that keeps nothing. B(K) is asked at every end of a strategy's
+        plays, mostly for knowledges whose rows nothing else needs (8x8 city with 49 doors,
+        seed 3: valuing the search's strategy up to 40 k vertices takes 17 s with rows, 3-8 s
+        so)."""
         usable = self.all_atoms & ~closed
         if len(self.back) > WHOLE_GRAPH or usable in self._rows:
             return self.optimistic(closed, self.start)
