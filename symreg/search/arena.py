@@ -8,6 +8,7 @@ the evaluations all walk these keys and ask the same distances (``rows.py``) and
 
 from __future__ import annotations
 
+import heapq
 from dataclasses import dataclass
 from typing import Iterator, Optional
 
@@ -49,6 +50,43 @@ class Arena:
         for t, w, gate in self.graph.out[key[0] // self.graph.nq]:
             if not gate or opened & gate:
                 yield w, t, self.after(key, t)
+
+    def leaps(self, key: Key) -> list[tuple[int, list[int], int]]:
+        """(cost, path, atoms newly seen) for each product state nearest to ``key`` where the
+        robot learns something or the task is done, by a shortest path through passages K
+        opens and states where neither happens (``path``: its states after key's; ``outcomes``
+        gives the vertices at its end). Between two such events K does not change, so a
+        strategy may as well go by a shortest path to the next one: the game over leaps has
+        the single-step game's values, and K grows at every leap that does not end the play
+        (docs/design.md, "Search engine")."""
+        s0, known, opened = key
+        g, seen, nq = self.graph, self.atoms.seen, self.graph.nq
+        out, step, accepting = g.out, g.step, g.accepting
+        dist, parent, heap, leaps = {s0: 0}, {}, [(0, s0)], []
+        while heap:
+            d, s = heapq.heappop(heap)
+            if d > dist[s]:
+                continue
+            x, q = divmod(s, nq)
+            if s != s0 and (seen[x] & ~known or q in accepting):
+                path = [s]
+                while parent[path[-1]] != s0:
+                    path.append(parent[path[-1]])
+                path.reverse()
+                leaps.append((d, path, seen[x] & ~known))
+                continue
+            for t, w, gate in out[x]:
+                if gate and not opened & gate:
+                    continue
+                u, du = t * nq + step[q][t], d + w
+                if du < dist.get(u, du + 1):
+                    dist[u], parent[u] = du, s
+                    heapq.heappush(heap, (du, u))
+        return leaps
+
+    def outcomes(self, key: Key, end: int, new: int) -> list[Key]:
+        """The vertices at product state ``end`` after a leap from ``key`` that sees ``new``."""
+        return self.atoms.outcomes(new, key[1], key[2], end)
 
     def key_of(self, v) -> Key:
         """The key of a vertex (region name, stage, Knowledge)."""

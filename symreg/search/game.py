@@ -271,15 +271,27 @@ class Game:
                 self.path[key] = outer
 
     def _expand(self, key: Key, b: float) -> tuple[float, bool]:
+        """Tries the leaps from key in the order of a bound that needs no new distance row:
+        L where its end with everything newly seen open (K's closed atoms) was memoised, else
+        d_opt - B at its end under K. The outcomes' own bounds, asked only of a leap that is
+        tried, mostly need new rows."""
+        _, known, opened = key
+        closed, lo, monotone = known & ~opened, self.lo.get, self.arena.atoms.monotone
         ordered = []
-        for w, t, outs in self.arena.moves(key):
-            lows = [self.lower(u) for u in outs]
-            ordered.append((w + max(lows), t, w, sorted(zip(lows, outs), reverse=True)))
-        ordered.sort(key=lambda m: (m[0], m[1]))
+        for w, path, new in self.arena.leaps(key):
+            memo = lo((path[-1], known | new, opened | new)) if monotone else None
+            ordered.append((w + (self.refined(closed, path[-1]) if memo is None else memo),
+                            path, w, new))
+        ordered.sort(key=lambda m: m[:2])
         failed, clean = INF, True
-        for static, t, w, outs in ordered:
-            if static > b:
-                failed = min(failed, static)
+        for first, path, w, new in ordered:
+            if first > b:
+                failed = min(failed, first)
+                continue
+            outs = sorted(((self.lower(u), u) for u in self.arena.outcomes(key, path[-1], new)),
+                          reverse=True)
+            if w + outs[0][0] > b:
+                failed = min(failed, w + outs[0][0])
                 continue
             worst, refuted = -INF, None
             for _, u in outs:
@@ -289,16 +301,29 @@ class Game:
                     break
                 worst = max(worst, r)
             if refuted is None:
-                val = w + worst
-                if val < self.hi[key]:      # (a revisit on a cycle may have lowered it)
-                    self.hi[key], self.move[key] = val, t
-                return val, True
+                self._remember(key, path, w + worst)
+                return w + worst, True
             failed = min(failed, refuted[0])
             clean = clean and refuted[1]
         if clean and failed > self.lo[key]:
             self.lo[key] = failed
         return failed, clean
 
+    def _remember(self, key: Key, path: list[int], val: float) -> None:
+        """A proven leap: the bound and first step at key, and at each state on its path (same
+        K) what remains of it, where that beats what it has. A state's remembered bound is at
+        least its step's cost plus the next state's, and bounds only fall, so the remembered
+        steps lead to the leap's end or to a better one, never round a loop."""
+        s, known, opened = key
+        nq, out = self.arena.graph.nq, self.arena.graph.out
+        for nxt in path:
+            if val < self.upper(key):   # (a revisit on a cycle may have lowered it)
+                self.hi[key], self.move[key] = val, nxt // nq
+            elif key[0] != s:
+                break
+            t = nxt // nq
+            val -= next(w for u, w, _ in out[key[0] // nq] if u == t)
+            key = (nxt, known, opened)
     # ----- the strategy ------------------------------------------------------------------
     def choose(self, key: Key, moves: Optional[dict] = None) -> int:
         """The remembered move (in ``moves``, a copy of ``move`` taken earlier, if given), else
