@@ -1,21 +1,22 @@
 """The tie-break among the strategies that attain the value at every vertex, by search.
 
 The set S* and the two orders are defined in ``docs/design.md`` ("Tie-break"). Here, over the
-vertices S* can reach from the start: the exact value V(v) from the game's memo of proven
-bounds (mostly one test just below the proven upper bound), the attaining moves by one
-null-window test per outcome (V(u) <= V(v) - w), asked only of moves whose bound could still
-beat the best score found, and the tie-break's score by a depth-first recursion over
-attaining moves only:
+vertices S* can reach from the start, by leaps as in the game (``Arena.leaps``: a strategy of
+S* takes a shortest path to where it next learns something): the exact value V(v) from the
+game's memo of proven bounds (mostly one test just below the proven upper bound), the
+attaining leaps by one null-window test per outcome (V(u) <= V(v) - w), asked only of leaps
+whose bound could still beat the best score found, and the tie-break's score by a depth-first
+recursion over attaining leaps only:
 
-- worst case: W(v) = min over attaining moves of w + max W(outcomes); no strategy's worst case
+- worst case: W(v) = min over attaining leaps of w + max W(outcomes); no strategy's worst case
   is below d_pess in a door world (the world closing every unknown door), nor below d_opt,
-  which prunes moves;
-- best case: C(v) = min over attaining moves of w + min C(outcomes), pruned by d_opt.
+  which prunes leaps;
+- best case: C(v) = min over attaining leaps of w + min C(outcomes), pruned by d_opt.
 
-Remaining ties go to the smallest region index, as in the other engines. With every edge cost
-positive an attaining move lowers V, so the recursion cannot revisit a vertex; worlds with
-zero-cost edges go to the symbolic engine. The work grows with the part of the arena where
-many moves attain the value; past a budget of vertices the engine says it did not break ties.
+Remaining ties go to the smallest first region, as in the other engines. A leap that does not
+end the play refines K, so the recursion cannot revisit a vertex; worlds with zero-cost edges
+go to the symbolic engine. The work grows with the part of the arena where many leaps attain
+the value; past a budget of vertices the engine says it did not break ties.
 """
 
 from __future__ import annotations
@@ -90,16 +91,32 @@ class TieBreak:
         if self.left < 0:
             raise OverBudget
         value, game, pick = self._exact(key), self.game, max if self.worst else min
-        moves = sorted(((w + self._bound(key, outs), t, w, outs)
-                        for w, t, outs in game.arena.moves(key)), key=lambda m: (m[0], m[1]))
-        best, choice = INF, -1
-        for bound, t, w, outs in moves:
-            if bound > best or (bound == best and t > choice):
+        arena, nq = game.arena, self.graph.nq
+        leaps = []
+        for w, path, new in arena.leaps(key):
+            outs = arena.outcomes(key, path[-1], new)
+            leaps.append((w + self._bound(key, outs), path[0] // nq, w, path, outs))
+        leaps.sort(key=lambda m: m[:2])
+        best, first, choice = INF, -1, None
+        for bound, t, w, path, outs in leaps:
+            if bound > best or (bound == best and t > first):
                 break
             if not all(game.test(u, value - w)[0] <= value - w for u in outs):
                 continue        # does not attain the value (tested only where it could win)
             score = w + pick(self._score(u) for u in outs)
-            if score < best or (score == best and t < choice):
-                best, choice = score, t
-        self.score[key], self.choice[key] = best, choice
+            if score < best or (score == best and t < first):
+                best, first, choice = score, t, path
+        self.score[key] = best
+        if choice is not None:
+            self._choose(key, choice)
         return best
+
+    def _choose(self, key: Key, path: list[int]) -> None:
+        """The chosen leap's first step at key, and its next step at each state on its path
+        (the same K) that has none yet. Another leap chosen through such a state is as good
+        from there: both attain the value and least score at their start, a shortest path on,
+        so the state's least score is what remains of either."""
+        _, known, opened = key
+        self.choice[key] = path[0] // self.graph.nq
+        for s, nxt in zip(path, path[1:]):
+            self.choice.setdefault((s, known, opened), nxt // self.graph.nq)
