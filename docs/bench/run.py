@@ -83,8 +83,8 @@ ROWS = (
                                "maze-32-32-4 room-64-64-16 room-64-64-8 --doors 8 50 23 31 82 "
                                "--where-possible --engines auto --timeout 120", scales=(1,)),
 )
-BEFORE = "101072d"
-"""The commit of the column beside (``--before``): the last before tasks where possible."""
+BEFORE = "186f098"
+"""The commit of the column beside (``--before``): the last before the search's leaps."""
 
 
 def csv_path(name: str, scale: int, before: bool = False) -> Path:
