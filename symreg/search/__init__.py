@@ -280,9 +280,13 @@ class SearchEngine:
         the bounded searches over its plays, else on BDDs. A tie-broken strategy is valued
         vertex by vertex without a budget: it visits only vertices its recursion scored,
         within that recursion's budget, and the other two ways value the search's own
-        strategy. Where ties stay unbroken ``_tie_break`` tried the first way already."""
+        strategy. Where ties stay unbroken ``_tie_break`` tried the first way already, within
+        its own budget: where the bounded searches cannot value the strategy (the task owed
+        where possible, or the cost game), it is tried again within the evaluation's."""
         budget = (PLAN_BUDGET if searched is None else EVALUATION_BUDGET) // self.arena.graph.states
-        if chosen.unbroken is not None:
+        bounded = searched is not None and not searched.game.cost_game \
+            and not self.world.where_possible     # (pending doors may stop)
+        if chosen.unbroken is not None and (chosen.own is not None or bounded):
             evaluation = chosen.own
         else:
             evaluation = evaluate(self.arena, chosen.choose, self.roots,
@@ -296,7 +300,7 @@ class SearchEngine:
             raise Delegated("the free-space plan visits too many knowledge states to evaluate "
                             "them one by one", searched=True)
         game = searched.game
-        if not game.cost_game and not self.world.where_possible:   # (pending doors may stop)
+        if bounded:
             evaluation = bounded_evaluation(game, self.roots, searched.value, budget)
             if evaluation is not None:
                 return Evaluated(strategy, evaluation, "bounded")

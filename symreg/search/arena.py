@@ -21,6 +21,10 @@ from .rows import Distances
 from .winning import WinningRegion
 
 Key = tuple[int, int, int]
+LEAP_STATES = 64
+"""States a vertex's leaps may pass through; beyond, its moves are single steps (a Dijkstra to
+every event over a large known map costs more than the walks it saves: docs/bench/decisions.md,
+"Leaps to the next thing learnt")."""
 
 
 @dataclass(frozen=True)
@@ -58,11 +62,13 @@ class Arena:
         gives the vertices at its end). Between two such events K does not change, so a
         strategy may as well go by a shortest path to the next one: the game over leaps has
         the single-step game's values, and K grows at every leap that does not end the play
-        (docs/design.md, "Search engine")."""
+        (docs/design.md, "Search engine"). Where more than ``LEAP_STATES`` states lie between
+        key and its events (a large map mostly known), single moves instead, each a leap of
+        one step that may learn nothing: the game is exact with either at any vertex."""
         s0, known, opened = key
         g, seen, nq = self.graph, self.atoms.seen, self.graph.nq
         out, step, accepting = g.out, g.step, g.accepting
-        dist, parent, heap, leaps = {s0: 0}, {}, [(0, s0)], []
+        dist, parent, heap, leaps, settled = {s0: 0}, {}, [(0, s0)], [], 0
         while heap:
             d, s = heapq.heappop(heap)
             if d > dist[s]:
@@ -75,6 +81,9 @@ class Arena:
                 path.reverse()
                 leaps.append((d, path, seen[x] & ~known))
                 continue
+            settled += 1
+            if settled > LEAP_STATES:
+                return self.moves_of(key)
             for t, w, gate in out[x]:
                 if gate and not opened & gate:
                     continue
@@ -83,6 +92,14 @@ class Arena:
                     dist[u], parent[u] = du, s
                     heapq.heappush(heap, (du, u))
         return leaps
+
+    def moves_of(self, key: Key) -> list[tuple[int, list[int], int]]:
+        """Each move from ``key`` as a leap of one step."""
+        s, known, opened = key
+        g, seen = self.graph, self.atoms.seen
+        q = s % g.nq
+        return [(w, [t * g.nq + g.step[q][t]], seen[t] & ~known)
+                for t, w, gate in g.out[s // g.nq] if not gate or opened & gate]
 
     def outcomes(self, key: Key, end: int, new: int) -> list[Key]:
         """The vertices at product state ``end`` after a leap from ``key`` that sees ``new``."""

@@ -2,7 +2,9 @@
 
 The set S* and the two orders are defined in ``docs/design.md`` ("Tie-break"). Here, over the
 vertices S* can reach from the start, by leaps as in the game (``Arena.leaps``: a strategy of
-S* takes a shortest path to where it next learns something): the exact value V(v) from the
+S* takes a shortest path to where it next learns something), or by single moves where a sure
+plan exists (the game's bounds there settle single moves at once, and leaps would only add far
+alternatives to score): the exact value V(v) from the
 game's memo of proven bounds (mostly one test just below the proven upper bound), the
 attaining leaps by one null-window test per outcome (V(u) <= V(v) - w), asked only of leaps
 whose bound could still beat the best score found, and the tie-break's score by a depth-first
@@ -93,7 +95,7 @@ class TieBreak:
         value, game, pick = self._exact(key), self.game, max if self.worst else min
         arena, nq = game.arena, self.graph.nq
         leaps = []
-        for w, path, new in arena.leaps(key):
+        for w, path, new in (arena.moves_of(key) if self._planned(key) else arena.leaps(key)):
             outs = arena.outcomes(key, path[-1], new)
             leaps.append((w + self._bound(key, outs), path[0] // nq, w, path, outs))
         leaps.sort(key=lambda m: m[:2])
@@ -110,6 +112,11 @@ class TieBreak:
         if choice is not None:
             self._choose(key, choice)
         return best
+
+    def _planned(self, key: Key) -> bool:
+        """Whether a sure plan exists at key: there the game's bounds near the plan settle
+        single moves at once, and leaps would add far alternatives to score."""
+        return self.dist.pessimistic(key[2], key[0]) < INF
 
     def _choose(self, key: Key, path: list[int]) -> None:
         """The chosen leap's first step at key, and its next step at each state on its path
