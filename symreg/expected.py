@@ -21,8 +21,8 @@ from .result import ExpectedCost
 
 FLOOR = 20_000
 """Vertices always walked; beyond them the walk stops once it has taken ``SHARE`` of the
-solve's time (the figure should never cost more than the solve itself)."""
-SHARE = 0.25
+solve's time: the figure should never cost more than the solve itself."""
+SHARE = 1.0
 
 
 def applies(world: World) -> bool:
@@ -70,8 +70,8 @@ def expected_cost(world: World, dfa, strategy: Strategy, seconds: float,
         else:
             if len(moves) >= floor and time.perf_counter() - start > seconds:
                 return ExpectedCost(None, f"the strategy visits more than {len(moves)} "
-                                          f"knowledge states, too many to walk in "
-                                          f"{SHARE:.0%} of the solve's time", _since(start))
+                                          f"knowledge states, too many to walk in the "
+                                          f"time the solve took", _since(start))
             x, q, k = v
             target = None if q in dfa.accepting else strategy.choose(v)
             edge = next((e for e in world.out_edges[x] if e.target == target
