@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import heapq
 from dataclasses import dataclass
-from typing import Iterator, Optional
+from typing import Optional
 
 from ..automaton import TaskAutomaton
 from ..model import World
@@ -48,13 +48,6 @@ class Arena:
         return atoms.outcomes(atoms.seen[t] & ~known, known, opened,
                               t * g.nq + g.step[s % g.nq][t])
 
-    def moves(self, key: Key) -> Iterator[tuple[int, int, list[Key]]]:
-        """(cost, target region, outcomes) for each passage that exists under K."""
-        opened = key[2]
-        for t, w, gate in self.graph.out[key[0] // self.graph.nq]:
-            if not gate or opened & gate:
-                yield w, t, self.after(key, t)
-
     def leaps(self, key: Key) -> list[tuple[int, list[int], int]]:
         """(cost, path, atoms newly seen) for each product state nearest to ``key`` where the
         robot learns something or the task is done, by a shortest path through passages K
@@ -83,7 +76,7 @@ class Arena:
                 continue
             settled += 1
             if settled > LEAP_STATES:
-                return self.moves_of(key)
+                return self.moves(key)
             for t, w, gate in out[x]:
                 if gate and not opened & gate:
                     continue
@@ -93,8 +86,9 @@ class Arena:
                     heapq.heappush(heap, (du, u))
         return leaps
 
-    def moves_of(self, key: Key) -> list[tuple[int, list[int], int]]:
-        """Each move from ``key`` as a leap of one step."""
+    def moves(self, key: Key) -> list[tuple[int, list[int], int]]:
+        """Each move from ``key`` as a leap of one step (cost, path, atoms newly seen), over
+        the passages that exist under K."""
         s, known, opened = key
         g, seen = self.graph, self.atoms.seen
         q = s % g.nq

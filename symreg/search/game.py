@@ -324,6 +324,7 @@ class Game:
             t = nxt // nq
             val -= next(w for u, w, _ in out[key[0] // nq] if u == t)
             key = (nxt, known, opened)
+
     # ----- the strategy ------------------------------------------------------------------
     def choose(self, key: Key, moves: Optional[dict] = None) -> int:
         """The remembered move (in ``moves``, a copy of ``move`` taken earlier, if given), else

@@ -4,21 +4,21 @@ The set S* and the two orders are defined in ``docs/design.md`` ("Tie-break"). H
 vertices S* can reach from the start, by leaps as in the game (``Arena.leaps``: a strategy of
 S* takes a shortest path to where it next learns something), or by single moves where a sure
 plan exists (the game's bounds there settle single moves at once, and leaps would only add far
-alternatives to score): the exact value V(v) from the
-game's memo of proven bounds (mostly one test just below the proven upper bound), the
-attaining leaps by one null-window test per outcome (V(u) <= V(v) - w), asked only of leaps
-whose bound could still beat the best score found, and the tie-break's score by a depth-first
-recursion over attaining leaps only:
+alternatives to score): the exact value V(v) from the game's memo of proven bounds (mostly one
+test just below the proven upper bound), the attaining leaps by one null-window test per
+outcome (V(u) <= V(v) - w), asked only of leaps whose bound could still beat the best score
+found, and the tie-break's score by a depth-first recursion over attaining leaps only:
 
 - worst case: W(v) = min over attaining leaps of w + max W(outcomes); no strategy's worst case
   is below d_pess in a door world (the world closing every unknown door), nor below d_opt,
   which prunes leaps;
 - best case: C(v) = min over attaining leaps of w + min C(outcomes), pruned by d_opt.
 
-Remaining ties go to the smallest first region, as in the other engines. A leap that does not
-end the play refines K, so the recursion cannot revisit a vertex; worlds with zero-cost edges
-go to the symbolic engine. The work grows with the part of the arena where many leaps attain
-the value; past a budget of vertices the engine says it did not break ties.
+Remaining ties go to the smallest first region, as in the other engines. With every edge cost
+positive an attaining single move lowers V, and a leap that does not end the play refines K,
+so the recursion cannot revisit a vertex; worlds with zero-cost edges go to the symbolic
+engine. The work grows with the part of the arena where many leaps attain the value; past a
+budget of vertices the engine says it did not break ties.
 """
 
 from __future__ import annotations
@@ -55,8 +55,8 @@ class TieBreak:
 
     def _exact(self, key: Key) -> float:
         """V(key). Here the proven upper bound is mostly the value (the parent's attaining
-        test proved it): one test below it, and the threshold walk (``Game.value``) only where that succeeds
-        (docs/bench/decisions.md, "The tie-break's exact values")."""
+        test proved it): one test below it, and the threshold walk (``Game.value``) only where
+        that succeeds (docs/bench/decisions.md, "The tie-break's exact values")."""
         v = self.value.get(key)
         if v is None:
             lo, hi = self.game.bounds(key)
@@ -95,7 +95,7 @@ class TieBreak:
         value, game, pick = self._exact(key), self.game, max if self.worst else min
         arena, nq = game.arena, self.graph.nq
         leaps = []
-        for w, path, new in (arena.moves_of(key) if self._planned(key) else arena.leaps(key)):
+        for w, path, new in (arena.moves(key) if self._planned(key) else arena.leaps(key)):
             outs = arena.outcomes(key, path[-1], new)
             leaps.append((w + self._bound(key, outs), path[0] // nq, w, path, outs))
         leaps.sort(key=lambda m: m[:2])
