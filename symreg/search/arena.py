@@ -43,10 +43,9 @@ class Arena:
     def after(self, key: Key, t: int) -> list[Key]:
         """The vertices after the move from ``key`` to region t: each answer of the facts
         seen there that K does not know."""
-        s, known, opened = key
-        g, atoms = self.graph, self.atoms
-        return atoms.outcomes(atoms.seen[t] & ~known, known, opened,
-                              t * g.nq + g.step[s % g.nq][t])
+        g = self.graph
+        return self.outcomes(key, t * g.nq + g.step[key[0] % g.nq][t],
+                             self.atoms.seen[t] & ~key[1])
 
     def leaps(self, key: Key) -> list[tuple[int, list[int], int]]:
         """(cost, path, atoms newly seen) for each product state nearest to ``key`` where the
