@@ -71,8 +71,10 @@ def solve(spec: Spec, method: str = "exact", engine="auto", backend: str = "cudd
 
 def _with_expected_cost(spec: Spec, solution: Solution) -> Solution:
     """The solution with its strategy's expected cost where the world's doors have
-    probabilities (``expected.py``), within a share of the solve's time: every engine gets it."""
-    if solution.strategy is None or not expected.applies(spec.world):
+    probabilities (``expected.py``), within a share of the solve's time: every engine gets it
+    (the search's where its evaluation found the strategy's vertices)."""
+    if solution.expected is not None or solution.strategy is None \
+            or not expected.applies(spec.world):
         return solution
     if not solution.evaluation.winning:
         return replace(solution, expected=ExpectedCost(

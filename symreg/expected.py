@@ -31,17 +31,26 @@ def applies(world: World) -> bool:
     return any(d.p_closed is not None for d in world.doors)
 
 
+def unknown_chance(world: World) -> Optional[str]:
+    """Why the expected cost cannot be had (a door or a pattern without probability), or
+    None: then fact i is door i, closed with chance ``world.doors[i].p_closed``."""
+    missing = [d.name for d in world.doors if d.p_closed is None]
+    if missing:
+        return f"door {missing[0]} has no probability"
+    if world.patterns:
+        return f"the successor pattern of {world.patterns[0].region} has no probability"
+    return None
+
+
 def expected_cost(world: World, dfa, strategy: Strategy, seconds: float,
                   floor: int = FLOOR) -> ExpectedCost:
     """The expected cost of ``strategy`` from the start, or None with a reason: a door or a
     pattern without probability, a loop, or more than ``floor`` vertices taking more than
     ``seconds``."""
     start = time.perf_counter()
-    missing = [d.name for d in world.doors if d.p_closed is None]
-    if missing or world.patterns:
-        what = (f"door {missing[0]} has" if missing else
-                f"the successor pattern of {world.patterns[0].region} has")
-        return ExpectedCost(None, f"{what} no probability")
+    missing = unknown_chance(world)
+    if missing:
+        return ExpectedCost(None, missing)
     p_closed = [d.p_closed for d in world.doors]
 
     def answers(knowledge: Knowledge, region: str, q: int) -> list[tuple[float, tuple]]:

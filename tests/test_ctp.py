@@ -329,9 +329,11 @@ def _brute_force(world, engine, strategy) -> tuple[float, int]:
 
 
 @pytest.mark.parametrize("engine, rescue", [("explicit", True), ("search", True),
-                                            ("explicit", False)])
+                                            ("explicit", False), ("search", False)])
 def test_expected_cost_is_the_average_over_environments(engine, rescue):
-    """With a rescue every run reaches the goal; without one, where possible, some stop."""
+    """With a rescue every run reaches the goal; without one, where possible, some stop. The
+    search values its strategy on the vertices its evaluation found, the explicit engine by
+    the walk over named vertices."""
     rng = random.Random(27)
     branching = stopped = 0
     for _ in range(12):

@@ -229,7 +229,7 @@ def test_evaluation_of_large_search_strategies(seed, way, monkeypatch):
     patterns the symbolic sure-edge plan lacks passages the search's has, so the symbolic
     engine solves the world instead, and says so."""
     import symreg.search
-    monkeypatch.setattr(symreg.search, "evaluate", lambda *args: None)
+    monkeypatch.setattr(symreg.search, "visit", lambda *args: None)
     if way == "symbolic":
         monkeypatch.setattr(symreg.search, "bounded_evaluation", lambda *args: None)
     world, spec = drawn(seed, lambda rng: shortcut_world(rng, max_regions=6, max_doors=4),
@@ -313,7 +313,7 @@ def test_evaluation_of_large_search_strategies_with_patterns(seed, monkeypatch):
     vertex it reaches: no world keeps the sure-edge plan's passages as they are); past them the
     world goes to the symbolic engine, and the solution says so."""
     import symreg.search
-    monkeypatch.setattr(symreg.search, "evaluate", lambda *args: None)
+    monkeypatch.setattr(symreg.search, "visit", lambda *args: None)
     world = patterns(4, 4, seed)
     spec = parse(to_srg(world), "grid")
     explicit, search = ExplicitEngine(spec), SearchEngine(spec)

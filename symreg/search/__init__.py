@@ -22,6 +22,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 from typing import Callable, Optional
 
+from .. import expected
 from ..engine import check_method, check_tie_break
 from ..errors import ResourceLimit
 from ..explicit.methods import optimistic_plan
@@ -29,13 +30,13 @@ from ..model import Spec
 from ..play import run
 from ..progress import SILENT, Progress
 from ..reason import unwinnable_reason
-from ..result import Evaluation, Run, Solution
+from ..result import Evaluation, ExpectedCost, Run, Solution
 from ..symbolic import SymbolicStrategy
 from ..symbolic.layers import extract, value_layers
 from ..vocabulary import Method, Strategy
 from .arena import Key, build
 from .bounded import bounded_evaluation
-from .evaluate import Plays, evaluate, visit
+from .evaluate import Plays, visit
 from .game import Game, OverBudget
 from .product import reversible
 from .rows import INF
@@ -81,21 +82,23 @@ class Searched:
 class Chosen:
     """The strategy to evaluate: ``choose`` on keys, ``table`` its remembered moves with the
     sure-edge plan elsewhere (None: the free-space plan). ``score``: the tie-break's, where it
-    broke the ties; ``unbroken``: why it did not, and ``own`` then the search's own strategy
-    valued vertex by vertex (None: it visits too many vertices for that)."""
+    broke the ties; ``unbroken``: why it did not, and ``own`` then the search's own strategy's
+    vertices (``evaluate.visit``; None: it visits too many for that)."""
     choose: Callable[[Key], int]
     table: Optional[dict]
     score: Optional[float] = None
     unbroken: Optional[str] = None
-    own: Optional[Evaluation] = None
+    own: Plays | Evaluation | None = None
 
 
 @dataclass
 class Evaluated:
-    """The strategy evaluated, and which way (``"search"``, ``"bounded"``, ``"symbolic"``)."""
+    """The strategy evaluated, and which way (``"search"``, ``"bounded"``, ``"symbolic"``);
+    ``plays``: its vertices, where the way found them."""
     strategy: Strategy
     evaluation: Evaluation
     way: str
+    plays: Optional[Plays] = None
 
 
 class SearchEngine:
@@ -207,6 +210,7 @@ class SearchEngine:
         return Solution(world=self.world.name, method=method, engine=self.name, winnable=True,
                         tie_break="none" if chosen.unbroken else tie_break,
                         evaluation=evaluation, strategy=evaluated.strategy,
+                        expected=self._expected(evaluated.plays),
                         seconds=sum(phases.values()),
                         stats=self._stats(searched, chosen, evaluated.way, phases))
 
@@ -265,7 +269,7 @@ class SearchEngine:
             return Chosen(lambda key: game.choose(key, moves), moves, unbroken=(
                 f"the moves attaining the value need more than {tests} tests or {vertices} "
                 "vertices to compare; --engine symbolic breaks ties"),
-                own=own.evaluation() if isinstance(own, Plays) else own)
+                own=own)
         finally:
             game.budget = budget
         if isinstance(own, Plays):      # the search's own strategy, if cheaper still
@@ -287,13 +291,15 @@ class SearchEngine:
         bounded = searched is not None and not searched.game.cost_game \
             and not self.world.where_possible     # (pending doors may stop)
         if chosen.unbroken is not None and (chosen.own is not None or bounded):
-            evaluation = chosen.own
+            plays = chosen.own
         else:
-            evaluation = evaluate(self.arena, chosen.choose, self.roots,
-                                  INF if chosen.score is not None else budget)
+            plays = visit(self.arena, chosen.choose, self.roots,
+                          INF if chosen.score is not None else budget)
         strategy = SearchStrategy(self.arena, chosen.choose, chosen.table)
-        if evaluation is not None:
-            return Evaluated(strategy, evaluation, "search")
+        if isinstance(plays, Plays):
+            return Evaluated(strategy, plays.evaluation(), "search", plays)
+        if plays is not None:       # where the strategy fails
+            return Evaluated(strategy, plays, "search")
         if self.budget is not None:
             raise OverBudget
         if searched is None:
@@ -309,6 +315,17 @@ class SearchEngine:
                             "one by one", searched=True)
         symbolic = self._as_bdd(game)
         return Evaluated(symbolic, self._symbolic().evaluate(symbolic), "symbolic")
+
+    def _expected(self, plays: Optional[Plays]) -> Optional[ExpectedCost]:
+        """The expected cost on the vertices the evaluation found, where the world has one and
+        they were found: the walk over named vertices (``expected.py``, for every engine)
+        would find them again, slower."""
+        world = self.world
+        if plays is None or not expected.applies(world) or expected.unknown_chance(world):
+            return None
+        start = time.perf_counter()
+        value = plays.expected([d.p_closed for d in world.doors])
+        return ExpectedCost(value, None, time.perf_counter() - start)
 
     def _free_space_plan(self):
         """The optimistic method: the explicit engine's canonical plan in T_opt(K), per K; in

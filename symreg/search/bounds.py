@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import heapq
 import itertools
+from collections import deque
 from functools import lru_cache
 from typing import Container, Optional
 
@@ -21,6 +22,9 @@ from ..model import World
 from .atoms import Atoms
 from .product import Product, reversible
 from .rows import INF, Distances
+
+WAYS = 16
+"""Ways from the start kept to answer d_opt(K) there without a new distance (``_shortest``)."""
 
 
 def binds(world: World, dfa: TaskAutomaton, dist: Distances) -> bool:
@@ -43,11 +47,27 @@ class BestResponse:
         self.cost = lru_cache(maxsize=None)(self._cost)
         self._worlds: dict[int, int] = {}  # closed -> the atoms B's play left possible
         self._plays: dict[tuple[int, float], list] = {}  # (doors relied on, B) -> closed
+        self._ways: deque[tuple] = deque(maxlen=WAYS)   # (gates, closed, d_opt), latest first
 
     def hopeless(self, closed: int) -> bool:
         """A task where possible, and no completion of the K whose atoms known false are
-        ``closed`` allows it: in a door world, T_opt(K) has no path from the start."""
-        return self.where_possible and self.dist.optimistic(closed, self.graph.start) == INF
+        ``closed`` allows it: in a door world, T_opt(K) has no path from the start. (The search
+        solves such a task only in a reversible door world, where B(K) is that distance.)"""
+        return self.where_possible and self.cost(closed) == INF
+
+    def _shortest(self, closed: int) -> float:
+        """d_opt(K) at the start. A way found for K serves every K' that refines K (known
+        false ``closed`` and more) and closes none of its passages: d_opt only grows as K
+        refines, and the way is still there. The last few ways found answer most of the
+        questions at the ends of a strategy's plays without a new distance
+        (docs/bench/decisions.md, "The ends of plays through ways found")."""
+        for gates, coarser, d in self._ways:
+            if not closed & gates and not coarser & ~closed:
+                return d
+        d, gates = self.dist.way(closed)
+        if d < INF:
+            self._ways.appendleft((gates, closed, d))
+        return d
 
     def completion(self, known: int, opened: int) -> tuple:
         """A world compatible with K whose best response is B(K): K's values, every door K
@@ -64,7 +84,7 @@ class BestResponse:
         if self.binding:
             return self._cooperative(closed) if self.atoms.monotone else self._winning_play(closed)
         if self.atoms.monotone:
-            return self.dist.from_start(closed)     # T_opt(K), Fact 3
+            return self._shortest(closed)           # T_opt(K), Fact 3
         return self._consistent(closed)
 
     def _consistent(self, closed: int) -> float:

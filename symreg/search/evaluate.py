@@ -38,6 +38,36 @@ class Plays:
             value[v] = (w + max(value[u][0] for u in outs), w + min(value[u][1] for u in outs))
         return (max(value[u][0] for u in self.roots), min(value[u][1] for u in self.roots))
 
+    def expected(self, p_closed: list[float]) -> float:
+        """The expected cost over doors closed independently, door i with chance
+        ``p_closed[i]`` (``expected.py``; in a door world atom i is door i): each outcome
+        weighted by the chances of the doors it reveals, as the walk over named vertices does,
+        on the vertices found."""
+        chance: dict[tuple[int, int], float] = {}
+
+        def weight(known: int, u: Key) -> float:
+            new = u[1] & ~known
+            got = new, u[2] & new
+            w = chance.get(got)
+            if w is None:
+                w, rest = 1.0, new
+                while rest:
+                    a = rest & -rest
+                    rest ^= a
+                    p = p_closed[a.bit_length() - 1]
+                    w *= 1.0 - p if u[2] & a else p
+                chance[got] = w
+            return w
+
+        step, value = self.step, {}
+        for v in self.order:
+            if step[v] is None:
+                value[v] = 0.0
+                continue
+            w, outs = step[v]
+            value[v] = w + sum(weight(v[1], u) * value[u] for u in outs)
+        return sum(weight(0, u) * value[u] for u in self.roots)
+
     def evaluation(self) -> Evaluation:
         best, step, roots = self.arena.best, self.step, self.roots
         value: dict[Key, tuple] = {}      # key -> (regret, worst, best, next key or None, cost)

@@ -84,9 +84,10 @@ class Game:
         the world closing every unknown door allows the task and costs that."""
         d, (s, known, opened) = self.dist, key
         closed = known & ~opened
+        lo = d.optimistic(closed, s)    # (first: B then finds the row this makes)
         if self.best.hopeless(closed):
             return 0
-        lo = d.optimistic(closed, s) - (0 if self.cost_game else self.payoff(closed))
+        lo -= 0 if self.cost_game else self.payoff(closed)
         if d.pessimistic(opened, self.arena.graph.start) == INF:
             lo = max(lo, self._proof(s // self.arena.graph.nq, known, opened))
         elif self.cost_game:
@@ -135,9 +136,10 @@ class Game:
         """The lower bound any refinement K' of K (its atoms known false ``closed``) gives at
         s: the environment may play a completion of K' attaining B(K'), or, where K' is
         hopeless, one in which the robot stops."""
+        lo = self.dist.optimistic(closed, s)
         if self.best.hopeless(closed):
             return 0
-        return self.dist.optimistic(closed, s) - self.payoff(closed)
+        return lo - self.payoff(closed)
 
     def upper(self, key: Key) -> float:
         """The proven upper bound, first U = d_pess - B(K): the sure-edge plan costs d_pess,

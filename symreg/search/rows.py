@@ -121,15 +121,27 @@ class Distances:
         fetched once")."""
         return self._rows.get(usable) or self._whole(usable)
 
-    def from_start(self, closed: int) -> float:
-        """d_opt(K) at the start alone: from rows where the search made one or the graph is
-        large, else by an A* that keeps nothing. B(K) is asked at every end of a strategy's
-        plays, mostly for knowledges whose rows nothing else needs (docs/bench/decisions.md,
-        "B(K) at the ends of plays without new rows")."""
-        usable = self.all_atoms & ~closed
-        if self.graph.states > WHOLE_GRAPH or usable in self._rows:
-            return self.optimistic(closed, self.graph.start)
-        return self._astar({}, self.graph.start, usable)[0]
+    def way(self, closed: int) -> tuple[float, int]:
+        """d_opt(K) at the start and the gates of a shortest path there (0 where there is
+        none): from rows where the search made one or the graph is large, else by an A* that
+        keeps nothing. B(K) is asked at every end of a strategy's plays, mostly for knowledges
+        whose rows nothing else needs (docs/bench/decisions.md, "B(K) at the ends of plays
+        without new rows")."""
+        g, usable = self.graph, self.all_atoms & ~closed
+        nq, s = g.nq, g.start
+        if g.states > WHOLE_GRAPH or usable in self._rows:
+            d, following = self.optimistic(closed, s), self.table(usable)[1]
+        else:
+            memo: dict[int, tuple] = {}
+            d = self._astar(memo, s, usable)[0]
+            following = {u: t for u, (_, t) in memo.items()}
+        gates = 0
+        if d < INF:
+            while s % nq not in g.accepting:
+                t = following[s]
+                gates |= g.gate(s, t)
+                s = t * nq + g.step[s % nq][t]
+        return d, gates
 
     def _at(self, opened: int, s: int) -> tuple[float, int]:
         """(d_pess, the plan's next region) at s for the atoms known true ``opened``: small
