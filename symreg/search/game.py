@@ -241,7 +241,12 @@ class Game:
         return None
 
     def test(self, key: Key, b: float) -> tuple[float, bool]:
-        """(r, clean): fail-soft answer to V(key) <= b; ``clean`` when no cycle cut decided it."""
+        """(r, clean): fail-soft answer to V(key) <= b; ``clean`` when no cycle cut decided it.
+        A proven upper bound that answers it first: it needs no distance (the tie-break asks
+        again of vertices the search proved)."""
+        hi = self.hi.get(key)
+        if hi is not None and hi <= b:
+            return hi, True
         lo = self.lower(key)
         if lo > b:
             return lo, True

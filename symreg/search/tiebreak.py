@@ -67,20 +67,22 @@ class TieBreak:
 
     def _bound(self, key: Key, outs: list[Key]) -> float:
         """No strategy's score after a move from ``key`` to ``outs`` is below this. In a door
-        world the bound is d_pess for the worst case and d_opt for the best, and the outcome
-        attaining it (every new door closed, or every one open) has key's masks: no new
-        distances for moves the recursion never takes."""
-        d, s, hopeless = self.dist, outs[0][0], self.best.hopeless
-        if self.best.where_possible:   # a hopeless outcome ends there at no further cost
-            lows = [0 if hopeless(k & ~o) else d.optimistic(k & ~o, u) for u, k, o in outs]
-            if not self.worst:
-                return min(lows)
-            sure = d.pessimistic(key[2], s)     # closing every unknown door, if that allows it
-            return max(max(lows), sure if sure < INF else 0)
-        if self.monotone:
-            _, known, opened = key
-            return d.pessimistic(opened, s) if self.worst else d.optimistic(known & ~opened, s)
-        return (max if self.worst else min)(d.optimistic(k & ~o, s) for s, k, o in outs)
+        world it comes from the outcomes with every new door open (key's atoms known false:
+        d_opt) or every one closed (key's atoms known true: d_pess), so the recursion asks no
+        new distances for moves it never takes. Where possible a hopeless outcome ends at no
+        further cost: for the best case the outcome closing every new door is the first to be
+        hopeless, and for the worst case d_pess counts only where it is finite (the world
+        closing every unknown door allows the task)."""
+        d, s, (_, known, opened) = self.dist, outs[0][0], key
+        if not self.monotone:
+            return (max if self.worst else min)(d.optimistic(k & ~o, s) for s, k, o in outs)
+        closed = known & ~opened
+        if not self.best.where_possible:
+            return d.pessimistic(opened, s) if self.worst else d.optimistic(closed, s)
+        if self.worst:
+            sure = d.pessimistic(opened, s)
+            return max(d.optimistic(closed, s), sure if sure < INF else 0)
+        return 0 if self.best.hopeless(outs[0][1] & ~opened) else d.optimistic(closed, s)
 
     def _score(self, key: Key) -> float:
         score = self.score.get(key)
