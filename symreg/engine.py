@@ -10,7 +10,9 @@ None (stop). Every strategy can be written as a BDD relation S(x, q, K, x') over
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Optional, Protocol, runtime_checkable
+import time
+from dataclasses import replace
+from typing import TYPE_CHECKING, Callable, Optional, Protocol, runtime_checkable
 
 from .vocabulary import METHODS, TIE_BREAKS, TIED_METHODS, Method, Strategy, TieBreak
 
@@ -72,6 +74,31 @@ def check_tie_break(method: str, tie_break: Optional[str]) -> Optional[TieBreak]
         raise SymregError(f"--tie-break {tie_break} applies to the methods "
                           f"{' and '.join(TIED_METHODS)}; {method} breaks ties by {rule}")
     return None
+
+
+def least_worst_case(solution: "Solution", planner: Callable[[], Optional["Solution"]]
+                     ) -> "Solution":
+    """The exact method's solution under the worst-case tie-break, or the worst-case method's
+    (under the same tie-break) where that has the least regret too and a smaller worst case: no
+    strategy at all has a smaller worst case, and the tie-break only ranks the strategies that
+    attain the value at every vertex (docs/usage.md, "Tie-break"). Every engine asks
+    ``planner`` for the same canonical strategy, so they agree; it gives None where an engine
+    could not find it within its budget. Its seconds count in the solve's."""
+    if solution.method != "exact" or solution.tie_break != "worst-case" \
+            or solution.strategy is None or not solution.evaluation.winning:
+        return solution
+    start = time.perf_counter()
+    other = planner()
+    seconds = time.perf_counter() - start
+    stats = dict(solution.stats)
+    stats["phases"] = dict(stats.get("phases", {}), worst_case_method=round(seconds, 4))
+    own, ev = solution.evaluation, other and other.evaluation
+    if ev is None or not ev.winning or ev.regret != own.regret \
+            or ev.worst_case_cost >= own.worst_case_cost:
+        return replace(solution, seconds=solution.seconds + seconds, stats=stats)
+    stats["strategy_from"] = "worst-case"
+    return replace(solution, evaluation=ev, strategy=other.strategy, expected=other.expected,
+                   seconds=solution.seconds + seconds, stats=stats)
 
 
 def relation_by_play(strategy: Strategy, world, dfa, enc: "Encoding"):

@@ -341,7 +341,7 @@ def test_expected_cost_is_the_average_over_environments(engine, rescue):
                          rescue=rng.randint(10, 25) if rescue else None)
         spec = as_spec(world)
         eng = make_engine(spec, engine)
-        solution = solve(spec, engine=eng)
+        solution = solve(spec, engine=eng, tie_break="best-case")   # (it explores)
         assert solution.expected.reason is None
         costs = {eng.run(solution.strategy, a).cost for a in world.all_environments()}
         branching += len(costs) > 1

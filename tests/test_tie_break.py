@@ -27,9 +27,13 @@ from symreg.explicit.arena import INF
 from symreg.parser import parse
 from symreg.printer import to_srg
 from symreg.search import SearchEngine
-from symreg.api import compare, solve
+from symreg.api import compare, make_engine, solve
+from symreg.ctp import to_world
+from symreg.generate import as_spec
+from symreg.report import solution_lines
 from symreg.strategy import read
 from symreg.symbolic import SymbolicEngine
+from test_ctp import _random_graph
 from test_engines import outcome, reached
 from worlds import WAREHOUSE, grid_world, worlds
 
@@ -118,8 +122,14 @@ def check_tie_breaks(spec) -> list[str]:
         else:
             assert {v.worst_case_cost for v in winning} == {
                 solutions["none"].evaluation.worst_case_cost}
-        assert min(v.worst_case_cost for v in winning) == \
-            solutions["worst-case"].evaluation.worst_case_cost
+        least = min(v.worst_case_cost for v in winning)
+        if method == "exact":   # or the worst-case method's, where its regret is the least too
+            planner = explicit.solve("worst-case", "worst-case").evaluation
+            if planner.regret == solutions["none"].evaluation.regret \
+                    and planner.worst_case_cost < least:
+                least = planner.worst_case_cost
+                events.append("exact: the worst-case method's strategy lowers the worst case")
+        assert least == solutions["worst-case"].evaluation.worst_case_cost
         assert min(v.best_case_cost for v in winning) == \
             solutions["best-case"].evaluation.best_case_cost
         events.append(f"{len(members)} attaining, {len(members) - len(winning)} losing")
@@ -166,6 +176,29 @@ def check_grid_worlds(seeds, lowers_best: int) -> None:
             raise AssertionError(f"seed {seed}:\n{to_srg(spec.world)}") from error
     assert seen["worst-case: best-case tie-break lowers the best case"] >= lowers_best, seen
     assert seen["exact: worst-case tie-break lowers the worst case"] >= 1, seen
+
+
+@pytest.mark.parametrize("seed", [33, 57, 98])
+def test_the_worst_case_methods_strategy_where_its_regret_is_the_least(seed):
+    """Small CTP graphs with a rescue (the random graphs of test_ctp.py) where the worst-case
+    method's strategy has the least regret and a worst case below every strategy that attains
+    the value everywhere (the brute force over them): every engine returns it for exact under
+    the default tie-break, and says so (docs/usage.md, "Tie-break"); the search may have one
+    as cheap at hand already (its own strategy)."""
+    rng = random.Random(seed)
+    world = to_world(_random_graph(rng, rng.randint(4, 5)), rescue=rng.randint(10, 25))
+    spec = as_spec(world)
+    assert "exact: the worst-case method's strategy lowers the worst case" in \
+        check_tie_breaks(spec)
+    for engine in ("explicit", "symbolic", "search"):
+        made = make_engine(spec, engine)
+        solution, planner = made.solve("exact"), made.solve("worst-case")
+        ev = solution.evaluation
+        assert (ev.regret, ev.worst_case_cost) == (planner.evaluation.regret,
+                                                   planner.evaluation.worst_case_cost), engine
+        if engine != "search" or "strategy_from" in solution.stats:
+            assert solution.stats["strategy_from"] == "worst-case", engine
+            assert "the worst-case method's strategy" in solution_lines(solution)[1]
 
 
 def test_warehouse_by_hand():

@@ -9,7 +9,7 @@ from __future__ import annotations
 import time
 from typing import Optional
 
-from ..engine import check_method, check_tie_break, relation_by_play
+from ..engine import check_method, check_tie_break, least_worst_case, relation_by_play
 from ..vocabulary import Method, TieBreak
 from ..model import Spec
 from ..reason import unwinnable_reason
@@ -73,9 +73,11 @@ class ExplicitEngine:
         seconds = time.perf_counter() - start + self.build_seconds
         stats["phases"] = {"arena": round(self.build_seconds, 4),
                            "solve": round(seconds - self.build_seconds, 4)}
-        return Solution(world=self.world.name, method=method, engine=self.name, winnable=True,
-                        tie_break=tie_break, evaluation=evaluation, strategy=strategy,
-                        claimed_regret=claimed, seconds=seconds, stats=stats)
+        solution = Solution(world=self.world.name, method=method, engine=self.name,
+                            winnable=True, tie_break=tie_break, evaluation=evaluation,
+                            strategy=strategy, claimed_regret=claimed, seconds=seconds,
+                            stats=stats)
+        return least_worst_case(solution, lambda: self.solve("worst-case", "worst-case"))
 
     def run(self, strategy, actual: tuple[int, ...], name: str = "") -> Run:
         return simulate(self.arena, strategy.choose, actual, name)

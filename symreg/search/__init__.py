@@ -23,7 +23,7 @@ from functools import lru_cache
 from typing import Callable, Optional
 
 from .. import expected
-from ..engine import check_method, check_tie_break
+from ..engine import check_method, check_tie_break, least_worst_case
 from ..errors import ResourceLimit
 from ..explicit.methods import optimistic_plan
 from ..model import Spec
@@ -82,13 +82,14 @@ class Searched:
 class Chosen:
     """The strategy to evaluate: ``choose`` on keys, ``table`` its remembered moves with the
     sure-edge plan elsewhere (None: the free-space plan). ``score``: the tie-break's, where it
-    broke the ties; ``unbroken``: why it did not, and ``own`` then the search's own strategy's
-    vertices (``evaluate.visit``; None: it visits too many for that)."""
+    broke the ties; ``unbroken``: why it did not. ``plays``: the strategy's vertices where they
+    were found already (``evaluate.visit``; where ties stay unbroken, None: it visits too many
+    for that)."""
     choose: Callable[[Key], int]
     table: Optional[dict]
     score: Optional[float] = None
     unbroken: Optional[str] = None
-    own: Plays | Evaluation | None = None
+    plays: Plays | Evaluation | None = None
 
 
 @dataclass
@@ -155,7 +156,7 @@ class SearchEngine:
         tie_break = check_tie_break(check_method(method, self.world), tie_break)
         start = time.perf_counter()
         try:
-            return self._solve(method, tie_break, start)
+            solution = self._solve(method, tie_break, start)
         except Delegated as delegated:
             tried = sum(self.phases.values()) + (time.perf_counter() - start
                                                  if delegated.searched else 0.0)
@@ -165,9 +166,28 @@ class SearchEngine:
                 solution.seconds += tried
                 solution.stats.setdefault("phases", {})["search_first_try"] = round(tried, 4)
             return solution
+        return least_worst_case(solution, lambda: self._worst_case_method(solution))
 
-    def _solve(self, method: Method, tie_break: Optional[str], start: float) -> Solution:
-        """The search's solution, or Delegated where the symbolic engine is to solve it."""
+    def _worst_case_method(self, solution: Solution) -> Optional[Solution]:
+        """The worst-case method's solution under the worst-case tie-break, within the
+        tie-break's budget of tests (half the exact search's, or ``TIE_BREAK_ALLOWANCE``): past
+        it, where its ties stay unbroken, or where its value is not below ``solution``'s worst
+        case (its tie-break and evaluation are then not worth it), None
+        (``engine.least_worst_case``)."""
+        budget, self.budget = self.budget, max(TIE_BREAK_ALLOWANCE, solution.stats["tests"] // 2)
+        try:
+            planner = self._solve("worst-case", "worst-case", time.perf_counter(),
+                                  below=solution.evaluation.worst_case_cost)
+        except Delegated:
+            return None
+        finally:
+            self.budget = budget
+        return planner if planner is not None and planner.tie_break == "worst-case" else None
+
+    def _solve(self, method: Method, tie_break: Optional[str], start: float,
+               below: float = INF) -> Optional[Solution]:
+        """The search's solution, or Delegated where the symbolic engine is to solve it; None
+        where the method's value is not ``below`` (the rest is not worth it)."""
         if self.arena is None:
             raise Delegated("a task where possible in a world where a move may not be undone "
                             "is solved by the symbolic layers")
@@ -184,6 +204,8 @@ class SearchEngine:
         sys.setrecursionlimit(max(limit, 200_000))
         try:
             searched = None if method == "optimistic" else self._search(method)
+            if searched is not None and searched.value >= below:
+                return None
             t0 = time.perf_counter()
             chosen = self._choose(searched, tie_break)
             t1 = time.perf_counter()
@@ -238,20 +260,22 @@ class SearchEngine:
         game = searched.game
         if tie_break == "none":
             return Chosen(game.choose, game.move)
-        return self._tie_break(game, tie_break)
+        return self._tie_break(searched, tie_break)
 
-    def _tie_break(self, game: Game, order: str) -> Chosen:
+    def _tie_break(self, searched: Searched, order: str) -> Chosen:
         """The tie-broken strategy (``tiebreak.py``), or the search's own where the tie-break
         would cost more than half what the search did, in tests and in vertices, or
         ``TIE_BREAK_ALLOWANCE`` where that is more. Where the search's own strategy visits more
         than twice those vertices (facts seen on the way multiply them), so does the part of
         the arena where moves attain the value: ties stay unbroken, and the bounded evaluation
         values it. Its vertices are found first and valued only if the tie-break gives up
-        (docs/bench/decisions.md, "The tie-break's allowance")."""
+        (docs/bench/decisions.md, "The tie-break's allowance"). The tie-broken strategy is
+        returned unless the search's own, of least regret too, has a smaller score."""
+        game = searched.game
         tests = vertices = max(TIE_BREAK_ALLOWANCE, game.tests // 2)
         moves = dict(game.move)     # the search's own strategy (the tie-break adds moves)
-        own = visit(self.arena, game.choose, self.roots,
-                    min(2 * vertices, EVALUATION_BUDGET // self.arena.graph.states))
+        visits = min(2 * vertices, EVALUATION_BUDGET // self.arena.graph.states)
+        own = visit(self.arena, game.choose, self.roots, visits)
         if own is None:
             if self.budget is not None:
                 raise OverBudget
@@ -269,15 +293,16 @@ class SearchEngine:
             return Chosen(lambda key: game.choose(key, moves), moves, unbroken=(
                 f"the moves attaining the value need more than {tests} tests or {vertices} "
                 "vertices to compare; --engine symbolic breaks ties"),
-                own=own)
+                plays=own)
         finally:
             game.budget = budget
+        best = Chosen(tie.choose, {**game.move, **tie.choice}, score=score)
         if isinstance(own, Plays):      # the search's own strategy, if cheaper still
-            worst, best = own.costs()
-            cost = worst if order == "worst-case" else best
-            if cost < score:
-                return Chosen(lambda key: game.choose(key, moves), moves, score=cost)
-        return Chosen(tie.choose, {**game.move, **tie.choice}, score=score)
+            worst, least = own.costs()
+            cost = worst if order == "worst-case" else least
+            if cost < best.score:
+                best = Chosen(lambda key: game.choose(key, moves), moves, score=cost, plays=own)
+        return best
 
     def _evaluate(self, searched: Optional[Searched], chosen: Chosen) -> Evaluated:
         """The strategy and its exact evaluation: vertex by vertex within the budget, else by
@@ -290,9 +315,8 @@ class SearchEngine:
         budget = (PLAN_BUDGET if searched is None else EVALUATION_BUDGET) // self.arena.graph.states
         bounded = searched is not None and not searched.game.cost_game \
             and not self.world.where_possible     # (pending doors may stop)
-        if chosen.unbroken is not None and (chosen.own is not None or bounded):
-            plays = chosen.own
-        else:
+        plays = chosen.plays
+        if plays is None and (chosen.unbroken is None or not bounded):
             plays = visit(self.arena, chosen.choose, self.roots,
                           INF if chosen.score is not None else budget)
         strategy = SearchStrategy(self.arena, chosen.choose, chosen.table)

@@ -7,7 +7,7 @@ import time
 from functools import cached_property
 from typing import Optional
 
-from ..engine import check_method, check_tie_break, relation_by_play
+from ..engine import check_method, check_tie_break, least_worst_case, relation_by_play
 from ..vocabulary import Method, TieBreak
 from ..model import Spec
 from ..play import run
@@ -102,7 +102,8 @@ class SymbolicEngine:
     def solve(self, method: Method, tie_break: Optional[TieBreak] = None) -> Solution:
         tie_break = check_tie_break(check_method(method, self.world), tie_break)
         with self.bdd.guard():
-            return self._solve(method, tie_break)
+            solution = self._solve(method, tie_break)
+        return least_worst_case(solution, lambda: self.solve("worst-case", "worst-case"))
 
     def _solve(self, method: str, tie_break: Optional[str]) -> Solution:
         start = time.perf_counter()
