@@ -15,10 +15,13 @@ GROUP = ("family", "size", "doors", "scale", "engine", "backend", "method", "tie
 
 def summarize(rows: list[dict]) -> list[dict]:
     """One row per configuration without the seed: medians over seeds (a run that did not finish
-    counts as infinitely slow), the largest memory, the phase with the largest median."""
+    counts as infinitely slow), the largest memory, the phase with the largest median. Phases
+    keep the order of the CSV's columns (``columns`` of every row), so that a summary of rows
+    read back from it is the same as one of the rows as run."""
     groups: dict[tuple, list[dict]] = {}
     for row in rows:
         groups.setdefault(tuple(row.get(k) for k in GROUP), []).append(row)
+    order = [k for k in columns(rows) if k.startswith("phase_")]
     out = []
     for key, runs in groups.items():
         ok = [r for r in runs if r["status"] == "ok"]
@@ -35,9 +38,8 @@ def summarize(rows: list[dict]) -> list[dict]:
         s["timeout"] = (median(bounds) or None) if len(ok) < len(runs) else None
         s["median_seconds"] = median(r["seconds"] if r["status"] == "ok" else math.inf
                                      for r in runs)
-        phases = [k for k in columns(runs) if k.startswith("phase_")]
         s["phases"] = {k[6:]: median(r[k] for r in ok if r.get(k) is not None)
-                       for k in phases if any(r.get(k) is not None for r in ok)}
+                       for k in order if any(r.get(k) is not None for r in ok)}
         s["dominant_phase"] = max(s["phases"], key=s["phases"].get) if s["phases"] else None
         rss = [r["peak_rss_mb"] for r in runs if r.get("peak_rss_mb") is not None]
         s["max_rss_mb"] = max(rss) if rss else None
