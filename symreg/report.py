@@ -51,7 +51,8 @@ def _ties(s: Solution) -> str:
     if s.tie_break in (None, "none"):
         return ""
     if s.stats.get("strategy_from") == "worst-case":
-        return " (the worst-case method's strategy: the least worst-case cost of all, at the least regret)"
+        return (" (the worst-case method's strategy: the least worst-case cost of all, at the "
+                "least regret)")
     return f" (least {s.tie_break} cost among the strategies attaining the value)"
 
 

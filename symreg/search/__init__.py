@@ -57,6 +57,11 @@ TIE_BREAK_ALLOWANCE = 20_000
 """Tests and vertices the tie-break may always spend, where half the search's is less
 (docs/bench/decisions.md, "The tie-break's allowance")."""
 
+PLANNER_ALLOWANCE = 2_000
+"""Tests the worst-case method's strategy may always cost (its search and its tie-break), where
+a quarter of the exact search's is less (docs/bench/decisions.md, "The worst-case method's
+strategy, certified")."""
+
 
 class Delegated(Exception):
     """The symbolic engine solves the world instead; ``reason`` goes to ``fallback``. The
@@ -169,12 +174,11 @@ class SearchEngine:
         return least_worst_case(solution, lambda: self._worst_case_method(solution))
 
     def _worst_case_method(self, solution: Solution) -> Optional[Solution]:
-        """The worst-case method's solution under the worst-case tie-break, within the
-        tie-break's budget of tests (half the exact search's, or ``TIE_BREAK_ALLOWANCE``): past
-        it, where its ties stay unbroken, or where its value is not below ``solution``'s worst
-        case (its tie-break and evaluation are then not worth it), None
-        (``engine.least_worst_case``)."""
-        budget, self.budget = self.budget, max(TIE_BREAK_ALLOWANCE, solution.stats["tests"] // 2)
+        """The worst-case method's solution under the worst-case tie-break, within a quarter
+        of the exact search's tests (or ``PLANNER_ALLOWANCE``): past it, where its ties stay
+        unbroken, or where its value is not below ``solution``'s worst case (its tie-break and
+        evaluation are then not worth it), None (``engine.least_worst_case``)."""
+        budget, self.budget = self.budget, max(PLANNER_ALLOWANCE, solution.stats["tests"] // 4)
         try:
             planner = self._solve("worst-case", "worst-case", time.perf_counter(),
                                   below=solution.evaluation.worst_case_cost)

@@ -101,15 +101,21 @@ class TieBreak:
             outs = arena.outcomes(key, path[-1], new)
             leaps.append((w + self._bound(key, outs), path[0] // nq, w, path, outs))
         leaps.sort(key=lambda m: m[:2])
+        tied = self.worst and game.cost_game    # W = V: every attaining leap scores V
         best, first, choice = INF, -1, None
         for bound, t, w, path, outs in leaps:
             if bound > best or (bound == best and t > first):
                 break
+            if tied and 0 <= first <= t:
+                continue        # it could only tie with the leap chosen
             if not all(game.test(u, value - w)[0] <= value - w for u in outs):
                 continue        # does not attain the value (tested only where it could win)
-            score = w + pick(self._score(u) for u in outs)
+            score = value if tied else w + pick(self._score(u) for u in outs)
             if score < best or (score == best and t < first):
-                best, first, choice = score, t, path
+                best, first, choice, chosen = score, t, path, outs
+        if tied and choice is not None:
+            for u in chosen:        # the leap's outcomes get their choices
+                self._score(u)
         self.score[key] = best
         if choice is not None:
             self._choose(key, choice)
