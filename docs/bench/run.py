@@ -83,8 +83,9 @@ ROWS = (
                                "maze-32-32-4 room-64-64-16 room-64-64-8 --doors 8 50 23 31 82 "
                                "--where-possible --engines auto --timeout 120", scales=(1,)),
 )
-BEFORE = "186f098"
-"""The commit of the column beside (``--before``): the last before the search's leaps."""
+BEFORE = "ad63ced"
+"""The commit of the column beside (``--before``): the last before the ways to the goal kept for
+d_opt at the start and the worst-case method's strategy under the default tie-break."""
 
 
 def csv_path(name: str, scale: int, before: bool = False) -> Path:

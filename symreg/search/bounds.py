@@ -60,7 +60,11 @@ class BestResponse:
         false ``closed`` and more) and closes none of its passages: d_opt only grows as K
         refines, and the way is still there. The last few ways found answer most of the
         questions at the ends of a strategy's plays without a new distance
-        (docs/bench/decisions.md, "The ends of plays through ways found")."""
+        (docs/bench/decisions.md, "The ends of plays through ways found"). A memoised row
+        answers first: the search has one for most of its knowledges."""
+        d = self.dist.memoised(closed, self.graph.start)
+        if d is not None:
+            return d
         for gates, coarser, d in self._ways:
             if not closed & gates and not coarser & ~closed:
                 return d

@@ -121,6 +121,14 @@ class Distances:
         fetched once")."""
         return self._rows.get(usable) or self._whole(usable)
 
+    def memoised(self, closed: int, s: int) -> float | None:
+        """d_opt(K) at s where its row is memoised, else None (nothing is computed)."""
+        row = self._rows.get(self.all_atoms & ~closed)
+        if row is None:
+            return None
+        d = row[0][s]
+        return INF if d == self.far else d
+
     def way(self, closed: int) -> tuple[float, int]:
         """d_opt(K) at the start and the gates of a shortest path there (0 where there is
         none): from rows where the search made one or the graph is large, else by an A* that
