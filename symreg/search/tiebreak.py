@@ -72,11 +72,13 @@ class TieBreak:
         new distances for moves it never takes. Where possible a hopeless outcome ends at no
         further cost: for the best case the outcome closing every new door is the first to be
         hopeless, and for the worst case d_pess counts only where it is finite (the world
-        closing every unknown door allows the task)."""
+        closing every unknown door allows the task). With patterns, key's own d_opt: every
+        outcome's is at least that, and a row per outcome cost more than the leaps it pruned
+        (docs/bench/decisions.md, "The tie-break's bounds without new rows")."""
         d, s, (_, known, opened) = self.dist, outs[0][0], key
-        if not self.monotone:
-            return (max if self.worst else min)(d.optimistic(k & ~o, s) for s, k, o in outs)
         closed = known & ~opened
+        if not self.monotone:
+            return d.optimistic(closed, s)
         if not self.best.where_possible:
             return d.pessimistic(opened, s) if self.worst else d.optimistic(closed, s)
         if self.worst:
