@@ -14,6 +14,9 @@ found, and the tie-break's score by a depth-first recursion over attaining leaps
   which prunes leaps;
 - best case: C(v) = min over attaining leaps of w + min C(outcomes), pruned by d_opt.
 
+In the cost game (the worst-case method) W = V, so every attaining leap scores V: the recursion
+takes the first attaining leap with the smallest first region and scores only its outcomes.
+
 Remaining ties go to the smallest first region, as in the other engines. With every edge cost
 positive an attaining single move lowers V, and a leap that does not end the play refines K,
 so the recursion cannot revisit a vertex; worlds with zero-cost edges go to the symbolic
