@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING
 __version__ = "0.1.0"
 
 _HOMES = {
-    "load": "parser", "parse": "parser", "Spec": "model",
+    "load": "language.parser", "parse": "language.parser", "Spec": "model",
     "solve": "api", "simulate": "api", "compare": "api", "make_engine": "api",
     "Solution": "result", "Run": "result", "Evaluation": "result",
     "Controller": "strategy", "SymregError": "errors",
@@ -27,12 +27,12 @@ _HOMES = {
 __all__ = sorted(_HOMES) + ["__version__"]
 
 if TYPE_CHECKING:
-    from .api import compare, make_engine, simulate, solve
-    from .errors import SymregError
-    from .model import Spec
-    from .parser import load, parse
-    from .result import Evaluation, Run, Solution
-    from .strategy import Controller
+    from symreg.api import compare, make_engine, simulate, solve
+    from symreg.errors import SymregError
+    from symreg.model import Spec
+    from symreg.language.parser import load, parse
+    from symreg.result import Evaluation, Run, Solution
+    from symreg.strategy import Controller
 
 
 def __getattr__(name: str):

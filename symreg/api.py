@@ -11,17 +11,17 @@ import time
 from dataclasses import dataclass, replace
 from typing import Iterable, Iterator, Optional
 
-from . import expected
-from .engine import Engine, check_method, check_tie_break
-from .vocabulary import METHODS, TIED_METHODS
-from .errors import SymregError
-from .facts import DoorValue, Values, read_value
-from .model import Environment, Fact, Spec
-from .notebook import comparison_html   # and with it, how solutions and runs show themselves
-from .play import every_play, run as play_in
-from .progress import SILENT, Progress
-from .reason import run_ending
-from .result import ExpectedCost, Run, Solution
+from symreg.pipeline import expected
+from symreg.engines.base import Engine, check_method, check_tie_break
+from symreg.vocabulary import METHODS, TIED_METHODS
+from symreg.errors import SymregError
+from symreg.language.facts import DoorValue, Values, read_value
+from symreg.model import Environment, Fact, Spec
+from symreg.outputs.notebook import comparison_html   # and how solutions and runs show themselves
+from symreg.play import every_play, run as play_in
+from symreg.runtime.progress import SILENT, Progress
+from symreg.reason import run_ending
+from symreg.result import ExpectedCost, Run, Solution
 
 ENGINES = ("auto", "symbolic", "search", "explicit")
 
@@ -34,22 +34,22 @@ def make_engine(spec: Spec, engine: str = "auto", backend: str = "cudd",
     budget. ``max_memory`` is in bytes (CUDD's limit for the symbolic engine, the process's
     resident size for the search engine); ``backend`` and ``reorder`` concern BDDs only."""
     if engine == "auto":
-        from .auto import pick
+        from symreg.pipeline.pick import pick
         picked = pick(spec)
         if picked.engine == "search":
-            from .search import SearchEngine
+            from symreg.engines.search import SearchEngine
             return SearchEngine(spec, backend=backend, progress=progress, max_memory=max_memory,
                                 budget=picked.budget)
         engine = picked.engine
     if engine == "explicit":
-        from .explicit import ExplicitEngine
+        from symreg.engines.explicit import ExplicitEngine
         return ExplicitEngine(spec)
     if engine == "symbolic":
-        from .symbolic import SymbolicEngine
+        from symreg.engines.symbolic import SymbolicEngine
         return SymbolicEngine(spec, backend=backend, progress=progress, max_memory=max_memory,
                               reorder=reorder)
     if engine == "search":
-        from .search import SearchEngine
+        from symreg.engines.search import SearchEngine
         return SearchEngine(spec, backend=backend, progress=progress, max_memory=max_memory)
     raise SymregError(f"unknown engine {engine!r}; choose one of {', '.join(ENGINES)}")
 
@@ -299,7 +299,7 @@ def simulate(spec: Spec, env: "str | Environment", method: str = "exact", engine
 def simulate_strategy_file(spec: Spec, env: "str | Environment", path: str, engine="auto",
                            backend: str = "cudd") -> Run:
     """Execute a saved strategy (not the solver) in a named or ad-hoc environment."""
-    from .strategy import Controller, execute, read
+    from symreg.strategy import Controller, execute, read
     file = read(path)
     file.check_world(spec.world)
     actual = _actual(spec, env, None)

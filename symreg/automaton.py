@@ -14,7 +14,7 @@ from functools import cached_property
 import spot
 from spot import buddy
 
-from .errors import SymregError
+from symreg.errors import SymregError
 
 ACCEPTED_CLASSES = {"B", "G"}
 CLASS_NAMES = {"B": "guarantee", "G": "guarantee", "S": "safety", "O": "obligation",

@@ -12,11 +12,11 @@ from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import TYPE_CHECKING, Iterable, Iterator, Optional
 
-from .errors import ModelError
+from symreg.errors import ModelError
 
 if TYPE_CHECKING:
-    from .automaton import TaskAutomaton
-    from .errors import SpecError
+    from symreg.automaton import TaskAutomaton
+    from symreg.errors import SpecError
 
 Knowledge = tuple[Optional[int], ...]
 """One entry per fact of ``World.facts``: the value's index in the fact's domain, or None."""

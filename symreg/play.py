@@ -10,10 +10,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable, Literal, Optional
 
-from .automaton import TaskAutomaton
-from .model import Knowledge, World
-from .reason import hopeless, stop_ending
-from .result import Run
+from symreg.automaton import TaskAutomaton
+from symreg.model import Knowledge, World
+from symreg.reason import hopeless, stop_ending
+from symreg.result import Run
 
 Outcome = Callable[[Knowledge, str, int], Knowledge]
 """(knowledge, region entered, task stage there) -> the knowledge after what is seen there."""

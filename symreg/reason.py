@@ -23,8 +23,8 @@ from __future__ import annotations
 from collections import deque
 from typing import Optional
 
-from .automaton import TaskAutomaton
-from .model import CLOSED, OPEN, Knowledge, World
+from symreg.automaton import TaskAutomaton
+from symreg.model import CLOSED, OPEN, Knowledge, World
 
 Assignment = dict[int, int]
 """Fact index -> value index, for the facts that are fixed; the others are left open."""

@@ -11,16 +11,16 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Callable, Optional
 
 if TYPE_CHECKING:
-    from .vocabulary import Strategy
-    from .model import World
+    from symreg.vocabulary import Strategy
+    from symreg.model import World
 
-# How a result shows itself in a notebook: its class -> its HTML. Filled by symreg.notebook, a
+# How a result shows itself in a notebook: its class -> its HTML. Filled by symreg.outputs.notebook, a
 # module above this one (it draws with report.py and plot.py), which the front door loads.
 HTML_VIEWS: dict[type, Callable[[Any], str]] = {}
 
 
 class Shown:
-    """A result with a view in HTML (Jupyter's ``_repr_html_``), once symreg.notebook is loaded;
+    """A result with a view in HTML (Jupyter's ``_repr_html_``), once symreg.outputs.notebook is loaded;
     without it, the plain repr."""
 
     def _repr_html_(self) -> Optional[str]:
@@ -188,7 +188,7 @@ def json_number(x: Optional[float]) -> Any:
 
 
 def describe_claim(claimed: float) -> str:
-    """Algorithm 1's eq. (19) value in words (symreg/explicit/paper.py says what +-inf mean)."""
+    """Algorithm 1's eq. (19) value in words (symreg/engines/explicit/paper.py says what +-inf mean)."""
     if claimed == -math.inf:
         return ("Algorithm 1 makes no regret claim: eq. (19) compares the first move with no "
                 "alternative its iterates can finish")

@@ -19,13 +19,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
 
-from .vocabulary import TIE_BREAKS, TIED_METHODS
-from .errors import StrategyFileError, SymregError
-from .files import write_atomic
-from .model import World
-from .symbolic.arena import SymbolicArena
-from .bdd.backend import Backend
-from .bdd.encoding import Encoding, Layout, code
+from symreg.vocabulary import TIE_BREAKS, TIED_METHODS
+from symreg.errors import StrategyFileError, SymregError
+from symreg.runtime.files import write_atomic
+from symreg.model import World
+from symreg.engines.symbolic.arena import SymbolicArena
+from symreg.bdd.backend import Backend
+from symreg.bdd.encoding import Encoding, Layout, code
 
 FORMAT = "symreg-strategy"
 VERSION = 2

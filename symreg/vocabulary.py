@@ -7,7 +7,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Literal, Optional, Protocol, runtime_checkable
 
 if TYPE_CHECKING:
-    from .bdd.encoding import Encoding
+    from symreg.bdd.encoding import Encoding
 
 Method = Literal["exact", "paper", "worst-case", "optimistic"]
 METHODS: tuple[Method, ...] = ("exact", "paper", "worst-case", "optimistic")

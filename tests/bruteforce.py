@@ -1,6 +1,6 @@
 """A brute-force regret oracle, straight from the paper's eq. (6), for tiny worlds.
 
-It does not use ``symreg.explicit`` (no arena, no best-response tables, no positional-strategy
+It does not use ``symreg.engines.explicit`` (no arena, no best-response tables, no positional-strategy
 argument): only the world model (facts, which regions reveal them, which edges they gate), the
 task automaton's ``step`` and the list of every actual environment.
 

@@ -13,7 +13,7 @@ from symreg.bench import (COLUMNS, BenchConfig, markdown, read_csv, run_bench, r
                           to_csv, write_csv)
 from symreg.cli import main
 from symreg.errors import SymregError
-from symreg.plot import plot_bench
+from symreg.outputs.plot import plot_bench
 
 TINY = {"family": "city", "size": 3, "doors": 2, "scale": 1, "seed": 0, "engine": "symbolic",
         "backend": "cudd", "method": "exact"}
@@ -297,7 +297,7 @@ def test_delaunay_graphs_and_tasks_where_possible_are_benched():
     """A Canadian Traveller graph is owed where possible, and so is a city with
     --where-possible: each row has the regret a solve of the same world gives."""
     from symreg.api import make_engine, solve
-    from symreg.generate import as_spec, generate
+    from symreg.worlds.generate import as_spec, generate
 
     cases = [("delaunay", 6, 100, False), ("city", 3, 4, True)]
     for family, size, doors, where_possible in cases:
@@ -312,7 +312,7 @@ def test_delaunay_graphs_and_tasks_where_possible_are_benched():
 
 
 def test_scaled_costs_keep_the_world_otherwise():
-    from symreg.generate import generate, scale_costs
+    from symreg.worlds.generate import generate, scale_costs
 
     world = generate("delaunay", 6, 100, 0)
     scaled = scale_costs(world, 3)

@@ -11,12 +11,12 @@ import random
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
-from symreg.explicit import ExplicitEngine
-from symreg.explicit.arena import INF
-from symreg.generate import as_spec, patterns, rooms
-from symreg.parser import parse
-from symreg.printer import to_srg
-from symreg.symbolic import SymbolicEngine
+from symreg.engines.explicit import ExplicitEngine
+from symreg.engines.explicit.arena import INF
+from symreg.worlds.generate import as_spec, patterns, rooms
+from symreg.language.parser import parse
+from symreg.language.printer import to_srg
+from symreg.engines.symbolic import SymbolicEngine
 from worlds import BINDING, shortcut_world, worlds
 
 

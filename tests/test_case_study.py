@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from symreg.parser import load
+from symreg.language.parser import load
 from symreg.api import METHODS, compare, make_engine
 
 FIREFIGHTING = Path(__file__).resolve().parent.parent / "specs" / "firefighting.srg"

@@ -1,5 +1,5 @@
-"""Canadian Traveller graphs (symreg/ctp.py, ``generate.delaunay``) and the expected cost of a
-strategy (symreg/expected.py): the import's world, every bad file at its line and column, the
+"""Canadian Traveller graphs (symreg/worlds/ctp.py, ``generate.delaunay``) and the expected cost of a
+strategy (symreg/pipeline/expected.py): the import's world, every bad file at its line and column, the
 round trip between ``generate delaunay`` and ``import ctp``, and the expected cost against a
 brute-force average over every environment."""
 
@@ -14,14 +14,14 @@ import random
 import pytest
 
 from symreg.api import make_engine, solve
-from symreg.ctp import Graph, GraphEdge, graph_text, parse_graph, to_world
+from symreg.worlds.ctp import Graph, GraphEdge, graph_text, parse_graph, to_world
 from symreg.errors import SpecError, SymregError
-from symreg.expected import expected_cost
-from symreg.generate import as_spec, delaunay, delaunay_points
+from symreg.pipeline.expected import expected_cost
+from symreg.worlds.generate import as_spec, delaunay, delaunay_points
 from symreg.model import CLOSED
-from symreg.parser import load
+from symreg.language.parser import load
 from symreg.play import walk
-from symreg.printer import to_srg
+from symreg.language.printer import to_srg
 
 SMALL = """\
 c a small graph

@@ -11,7 +11,9 @@ import sys
 import pytest
 from lark.exceptions import VisitError
 
-from symreg import deadline, parser
+from symreg.runtime import deadline
+
+from symreg.language import parser
 from symreg.errors import ResourceLimit
 
 

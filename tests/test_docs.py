@@ -111,16 +111,15 @@ def imported(module: str) -> set[str]:
     tree = ast.parse((ROOT / "symreg" / module).read_text(encoding="utf-8"))
     out = set()
     for node in ast.walk(tree):
-        if isinstance(node, ast.ImportFrom) and node.level:
-            base = Path(module).parent
-            for _ in range(node.level - 1):
-                base = base.parent
-            names = [node.module] if node.module else [a.name for a in node.names]
-            for name in names:
-                target = base.joinpath(*name.split("."))
-                for candidate in (target.with_suffix(".py"), target / "__init__.py"):
+        if isinstance(node, ast.ImportFrom) and (node.module or "").split(".")[0] == "symreg":
+            base = Path(*node.module.split(".")[1:])
+            packages = [base] if base.parts else []   # (the front door's names aside, as before)
+            for target in packages + [base / a.name for a in node.names]:
+                for candidate in ((target.parent / f"{target.name}.py",) if target.name
+                                  else ()) + (target / "__init__.py",):
                     if (ROOT / "symreg" / candidate).is_file():
                         out.add(candidate.as_posix())
+                        break
     return out - {module}
 
 
@@ -138,7 +137,7 @@ def parser_messages():
     """The literal pieces (of at least 8 characters) of every message reading a spec reports:
     the parser's ``error``, ``at`` and ``undeclared`` calls and the ``SpecError`` and
     ``TaskError`` it and the task translation raise."""
-    for module in ("parser.py", "checker.py", "automaton.py"):
+    for module in ("language/parser.py", "language/checker.py", "automaton.py"):
         tree = ast.parse((ROOT / "symreg" / module).read_text(encoding="utf-8"))
         for call in ast.walk(tree):
             if not isinstance(call, ast.Call) or not call.args:

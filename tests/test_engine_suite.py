@@ -24,7 +24,7 @@ from pathlib import Path
 
 import pytest
 
-from symreg.parser import load, parse
+from symreg.language.parser import load, parse
 from symreg.api import METHODS, make_engine
 from worlds import BINDING, SECOND_ROUTE, TRAP, TWO_DOORS
 

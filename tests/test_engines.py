@@ -15,12 +15,12 @@ import pytest
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
-from symreg.explicit import ExplicitEngine
-from symreg.explicit.evaluate import evaluate
-from symreg.parser import load, parse
-from symreg.printer import to_srg
+from symreg.engines.explicit import ExplicitEngine
+from symreg.engines.explicit.evaluate import evaluate
+from symreg.language.parser import load, parse
+from symreg.language.printer import to_srg
 from symreg.api import METHODS
-from symreg.symbolic import SymbolicEngine
+from symreg.engines.symbolic import SymbolicEngine
 from test_best import binds
 from worlds import BINDING, shortcut_world, worlds
 

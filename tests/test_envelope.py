@@ -9,12 +9,12 @@ import random
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from symreg.explicit import ExplicitEngine
-from symreg.generate import city
-from symreg.parser import parse
-from symreg.printer import to_srg
-from symreg.symbolic import SymbolicEngine
-from symreg.symbolic.envelope import envelope
+from symreg.engines.explicit import ExplicitEngine
+from symreg.worlds.generate import city
+from symreg.language.parser import parse
+from symreg.language.printer import to_srg
+from symreg.engines.symbolic import SymbolicEngine
+from symreg.engines.symbolic.envelope import envelope
 from test_engines import outcome, reached
 from worlds import BINDING, shortcut_world, worlds
 

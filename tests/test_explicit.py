@@ -18,10 +18,10 @@ from hypothesis import assume, event, given, note, settings
 from hypothesis import strategies as st
 
 from bruteforce import BruteForce
-from symreg.explicit import ExplicitEngine
+from symreg.engines.explicit import ExplicitEngine
 from symreg.model import World
-from symreg.parser import load, parse
-from symreg.printer import to_srg
+from symreg.language.parser import load, parse
+from symreg.language.printer import to_srg
 from worlds import SHORTCUT_TASKS as TASKS
 from worlds import SECOND_ROUTE, TRAP, TWO_DOORS, shortcut_world, worlds
 

@@ -1,4 +1,4 @@
-"""World generators (symreg.generate): valid, deterministic, exact door counts, winnable with every
+"""World generators (symreg.worlds.generate): valid, deterministic, exact door counts, winnable with every
 door closed; the rooms family makes the best response's restriction bind; engines agree on them."""
 
 from __future__ import annotations
@@ -11,14 +11,14 @@ import pytest
 
 from symreg.cli import main
 from symreg.errors import SymregError
-from symreg.explicit import ExplicitEngine
-from symreg.files import write_atomic
-from symreg.generate import (BUILDING_TASK, as_spec, building, building_capacity, capacity, city,
+from symreg.engines.explicit import ExplicitEngine
+from symreg.runtime.files import write_atomic
+from symreg.worlds.generate import (BUILDING_TASK, as_spec, building, building_capacity, capacity, city,
                              city_capacity, generate, rooms, rooms_capacity)
 from symreg.model import World
-from symreg.parser import load, parse
-from symreg.printer import to_srg
-from symreg.symbolic import SymbolicEngine
+from symreg.language.parser import load, parse
+from symreg.language.printer import to_srg
+from symreg.engines.symbolic import SymbolicEngine
 from test_best import binds
 
 CITIES = [(2, 0, 0), (2, 1, 3), (3, 2, 0), (3, 4, 1), (4, 5, 2), (5, 16, 0), (6, 10, 7)]

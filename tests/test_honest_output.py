@@ -7,10 +7,10 @@ import json
 import time
 
 import symreg.api
-from symreg.explicit import ExplicitEngine
-from symreg.parser import parse
-from symreg.generate import city
-from symreg.printer import to_srg
+from symreg.engines.explicit import ExplicitEngine
+from symreg.language.parser import parse
+from symreg.worlds.generate import city
+from symreg.language.printer import to_srg
 from worlds import BINDING, WAREHOUSE
 
 TRAP = BINDING["trap"] + "environment shut { d closed }\n"

@@ -7,9 +7,9 @@ from pathlib import Path
 
 import pytest
 
-from symreg.parser import load
-from symreg.symbolic import SymbolicEngine
-from symreg.symbolic.layers import extract, value_layers
+from symreg.language.parser import load
+from symreg.engines.symbolic import SymbolicEngine
+from symreg.engines.symbolic.layers import extract, value_layers
 
 MOTIVATING = Path(__file__).resolve().parent.parent / "specs" / "motivating.srg"
 

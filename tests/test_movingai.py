@@ -1,4 +1,4 @@
-"""symreg.movingai: the room/doorway decomposition of grid maps, the worlds built from it, the
+"""symreg.worlds.movingai: the room/doorway decomposition of grid maps, the worlds built from it, the
 ``import movingai`` command and its errors."""
 
 from __future__ import annotations
@@ -11,13 +11,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from symreg.errors import SpecError, SymregError
-from symreg.explicit import ExplicitEngine
-from symreg.generate import as_spec
-from symreg.grid import Grid
-from symreg.mapworld import embedded_map, to_world
-from symreg.movingai import decompose_map as decompose, import_map, parse_map, read_map, srg_text
-from symreg.parser import parse
-from symreg.symbolic import SymbolicEngine
+from symreg.engines.explicit import ExplicitEngine
+from symreg.worlds.generate import as_spec
+from symreg.worlds.grid import Grid
+from symreg.worlds.mapworld import embedded_map, to_world
+from symreg.worlds.movingai import decompose_map as decompose, import_map, parse_map, read_map, srg_text
+from symreg.language.parser import parse
+from symreg.engines.symbolic import SymbolicEngine
 
 MAPS = Path(__file__).resolve().parent.parent / "maps"
 BUNDLED = ["room-64-64-16", "room-64-64-8", "maze-32-32-2", "maze-32-32-4", "den101d"]

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 import symreg
-from symreg.report import format_comparison, format_run, format_solution
+from symreg.outputs.report import format_comparison, format_run, format_solution
 
 ROOT = Path(__file__).resolve().parent.parent
 MOTIVATING = ROOT / "specs" / "motivating.srg"

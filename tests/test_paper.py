@@ -8,11 +8,11 @@ import math
 
 from hypothesis import assume, given, settings
 
-from symreg.explicit import ExplicitEngine
-from symreg.parser import parse
-from symreg.printer import to_srg
-from symreg.symbolic import SymbolicEngine
-from symreg.symbolic.paper import Game, env_levels, regret_levels
+from symreg.engines.explicit import ExplicitEngine
+from symreg.language.parser import parse
+from symreg.language.printer import to_srg
+from symreg.engines.symbolic import SymbolicEngine
+from symreg.engines.symbolic.paper import Game, env_levels, regret_levels
 from worlds import worlds
 
 INF = math.inf

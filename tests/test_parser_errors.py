@@ -11,9 +11,9 @@ import json
 
 import pytest
 
-from symreg import parser
+from symreg.language import parser
 from symreg.errors import SpecError
-from symreg.parser import parse
+from symreg.language.parser import parse
 
 MOTIVATING = """\
 world motivating

@@ -1,4 +1,4 @@
-"""symreg.plot: PNGs of the expected size, with or without coordinates, written atomically."""
+"""symreg.outputs.plot: PNGs of the expected size, with or without coordinates, written atomically."""
 
 from __future__ import annotations
 
@@ -8,9 +8,9 @@ from pathlib import Path
 
 import pytest
 
-from symreg import plot
+from symreg.outputs import plot
 from symreg.errors import SymregError
-from symreg.parser import load, parse
+from symreg.language.parser import load, parse
 from symreg.result import Run
 from symreg.api import assigned_environment, compare, simulate
 
@@ -206,7 +206,7 @@ def test_small_world_names_regions_and_costs(drawn, firefighting):
 
 
 def test_large_world_drops_names_costs_and_step_numbers(drawn):
-    from symreg.generate import as_spec, city
+    from symreg.worlds.generate import as_spec, city
     spec = as_spec(city(8, 10, 0))
     assert len(spec.world.regions) > plot.LARGE
     _, run = simulate(spec, "random")
@@ -221,8 +221,8 @@ def test_large_world_drops_names_costs_and_step_numbers(drawn):
 
 
 def test_imported_map_is_drawn_underneath(drawn, tmp_path):
-    from symreg.mapworld import embedded_map
-    from symreg.movingai import import_map, srg_text
+    from symreg.worlds.mapworld import embedded_map
+    from symreg.worlds.movingai import import_map, srg_text
     imported = import_map(MAPS / "den101d.map", doors=4, seed=1, task="F exit")
     path = tmp_path / "den.srg"
     path.write_text(srg_text(imported))
@@ -274,9 +274,9 @@ def test_figures_leave_the_callers_backend_alone(tmp_path):
     script = f"""
 import sys, matplotlib
 matplotlib.use("svg")
-from symreg import plot
+from symreg.outputs import plot
 from symreg.bench import summarize
-from symreg.parser import load
+from symreg.language.parser import load
 from symreg.api import compare, simulate
 spec = load({str(FIREFIGHTING)!r})
 _, run = simulate(spec, "T2", engine="explicit")

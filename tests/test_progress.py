@@ -8,11 +8,11 @@ from pathlib import Path
 
 from hypothesis import given, settings
 
-from symreg.parser import load, parse
-from symreg.printer import to_srg
-from symreg.progress import Progress
-from symreg.search import SearchEngine
-from symreg.symbolic import SymbolicEngine
+from symreg.language.parser import load, parse
+from symreg.language.printer import to_srg
+from symreg.runtime.progress import Progress
+from symreg.engines.search import SearchEngine
+from symreg.engines.symbolic import SymbolicEngine
 from worlds import worlds
 
 FIREFIGHTING = Path(__file__).resolve().parent.parent / "specs" / "firefighting.srg"
@@ -139,7 +139,7 @@ def test_the_search_reports_its_tests_and_bracket():
         def tests(self, done):
             self.counts.append(done)
 
-    import symreg.search.game as game
+    import symreg.engines.search.game as game
     progress = Seen()
     old, game.CHECK_EVERY = game.CHECK_EVERY, 1
     try:

@@ -11,12 +11,12 @@ import math
 from hypothesis import event, given, settings
 
 from bruteforce import BruteForce
-from symreg.explicit import ExplicitEngine
-from symreg.parser import parse
-from symreg.printer import to_srg
+from symreg.engines.explicit import ExplicitEngine
+from symreg.language.parser import parse
+from symreg.language.printer import to_srg
 from symreg.reason import impossibility, unwinnable_reason
-from symreg.search import SearchEngine
-from symreg.symbolic import SymbolicEngine
+from symreg.engines.search import SearchEngine
+from symreg.engines.symbolic import SymbolicEngine
 from worlds import worlds
 
 

@@ -14,8 +14,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from symreg.generate import city
-from symreg.printer import to_srg
+from symreg.worlds.generate import city
+from symreg.language.printer import to_srg
 from worlds import shortcut_world
 
 MESSAGE = re.compile(r"^\S+:\d+:\d+: error: .+\n    .*\n    *\^\n$|^[^\n]+\n$")
@@ -163,8 +163,8 @@ def test_the_memory_limit_holds_for_the_whole_process(city48, tmp_path, command)
 def test_every_bdd_failure_under_a_memory_limit_is_the_limit():
     """Here CUDD fails inside a cofactor, which dd reports as RuntimeError, not ValueError."""
     from symreg.errors import ResourceLimit
-    from symreg.parser import parse
-    from symreg.symbolic import SymbolicEngine
+    from symreg.language.parser import parse
+    from symreg.engines.symbolic import SymbolicEngine
     from symreg.bdd.backend import bdd_limit
     spec = parse(to_srg(city(24, 100, seed=1)), "city")
     limit = 9 * 2**20

@@ -1,4 +1,4 @@
-"""symreg.ros: ROS map_server maps (YAML + image) as worlds, points in metres, errors."""
+"""symreg.worlds.ros: ROS map_server maps (YAML + image) as worlds, points in metres, errors."""
 
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 from PIL import Image
 
-from symreg.parser import parse
-from symreg.ros import decompose_ros, import_ros, read_ros
+from symreg.language.parser import parse
+from symreg.worlds.ros import decompose_ros, import_ros, read_ros
 
 HOUSE = Path(__file__).resolve().parent.parent / "maps" / "ros" / "small_house" / "map.yaml"
 FREE, WALL, UNKNOWN = 254, 0, 205
@@ -170,7 +170,7 @@ def _middle(cells):
 
 
 def _house_srg(house, tmp_path) -> Path:
-    from symreg.ros import srg_text
+    from symreg.worlds.ros import srg_text
     imported, ros = house
     assert imported.doors == imported.decomposition.doorways > 0      # every doorway a door
     out = tmp_path / "house.srg"

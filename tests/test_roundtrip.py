@@ -17,11 +17,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from symreg import parser
+from symreg.language import parser
 from symreg.cli import main
 from symreg.errors import SpecError
 from symreg.model import Door, Edge, Region, World
-from symreg.printer import to_srg
+from symreg.language.printer import to_srg
 from worlds import world_and_text, worlds
 
 SETTINGS = settings(max_examples=200)

@@ -17,15 +17,15 @@ import random
 import pytest
 from hypothesis import given, settings
 
-from symreg.engine import Engine
+from symreg.engines.base import Engine
 from symreg.vocabulary import Strategy
-from symreg.explicit import ExplicitEngine
-from symreg.explicit.evaluate import evaluate
-from symreg.generate import city, patterns, rooms
-from symreg.parser import parse
-from symreg.printer import to_srg
-from symreg.auto import FIRST_TRY
-from symreg.search import SearchEngine
+from symreg.engines.explicit import ExplicitEngine
+from symreg.engines.explicit.evaluate import evaluate
+from symreg.worlds.generate import city, patterns, rooms
+from symreg.language.parser import parse
+from symreg.language.printer import to_srg
+from symreg.pipeline.pick import FIRST_TRY
+from symreg.engines.search import SearchEngine
 from symreg.api import make_engine
 from worlds import BINDING, shortcut_world, worlds
 
@@ -97,7 +97,7 @@ def test_distances_by_astar_and_with_few_rows_kept(setting, world):
     """Large product graphs get d_pess by an A* per state, small ones rows; d_opt is rows
     everywhere, the oldest dropped past ``ROWS`` rows or ``ROW_ENTRIES`` states. Forced on
     small worlds, each gives the explicit engine's answers."""
-    import symreg.search.rows as rows
+    import symreg.engines.search.rows as rows
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(rows, *setting)
         check_against_explicit(world)
@@ -228,10 +228,10 @@ def test_evaluation_of_large_search_strategies(seed, way, monkeypatch):
     symbolic sure-edge plan): the optimum, and values the explicit engine confirms. With
     patterns the symbolic sure-edge plan lacks passages the search's has, so the symbolic
     engine solves the world instead, and says so."""
-    import symreg.search
-    monkeypatch.setattr(symreg.search, "visit", lambda *args: None)
+    import symreg.engines.search
+    monkeypatch.setattr(symreg.engines.search, "visit", lambda *args: None)
     if way == "symbolic":
-        monkeypatch.setattr(symreg.search, "bounded_evaluation", lambda *args: None)
+        monkeypatch.setattr(symreg.engines.search, "bounded_evaluation", lambda *args: None)
     world, spec = drawn(seed, lambda rng: shortcut_world(rng, max_regions=6, max_doors=4),
                         lambda spec: ExplicitEngine(spec).winnable)
     explicit, search = ExplicitEngine(spec), SearchEngine(spec)
@@ -254,8 +254,8 @@ def test_bounded_evaluation_on_dense_door_cities(seed):
     """Where most doors never matter to the plan (a city with many of its spare streets
     unknown), the bounded searches value the search's strategies as the pass over every vertex
     they visit does: the best case keeps doors pending until the plan's move depends on them."""
-    from symreg.search.bounded import _best_case, bounded_evaluation
-    from symreg.search.evaluate import evaluate as one_by_one
+    from symreg.engines.search.bounded import _best_case, bounded_evaluation
+    from symreg.engines.search.evaluate import evaluate as one_by_one
     rng = random.Random(seed)
     size = rng.choice([3, 4, 5])
     spec = parse(to_srg(city(size, rng.randint(2, (size - 1) ** 2), seed)), "city")
@@ -275,7 +275,7 @@ def test_strategy_relation_with_pending_doors(seed):
     """The search's strategy as a BDD relation, one cube per set of vertices that differ only in
     doors its move does not depend on: the relation of following it through every reveal, for
     its own strategy and a tie-broken one, on dense cities and on worlds with zero-cost edges."""
-    from symreg.engine import relation_by_play
+    from symreg.engines.base import relation_by_play
     from symreg.bdd.backend import Backend
     from symreg.bdd.encoding import Encoding
     def make(rng):
@@ -312,8 +312,8 @@ def test_evaluation_of_large_search_strategies_with_patterns(seed, monkeypatch):
     """With patterns the bounded searches value the strategy too (its worst case over every
     vertex it reaches: no world keeps the sure-edge plan's passages as they are); past them the
     world goes to the symbolic engine, and the solution says so."""
-    import symreg.search
-    monkeypatch.setattr(symreg.search, "visit", lambda *args: None)
+    import symreg.engines.search
+    monkeypatch.setattr(symreg.engines.search, "visit", lambda *args: None)
     world = patterns(4, 4, seed)
     spec = parse(to_srg(world), "grid")
     explicit, search = ExplicitEngine(spec), SearchEngine(spec)

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from symreg.grid import Grid, decompose
-from symreg.ros import decompose_ros, import_ros, read_ros
+from symreg.worlds.grid import Grid, decompose
+from symreg.worlds.ros import decompose_ros, import_ros, read_ros
 
 HOUSE = Path(__file__).resolve().parent.parent / "maps" / "ros" / "small_house" / "map.yaml"
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from symreg.model import CLOSED, OPEN
-from symreg.parser import load
+from symreg.language.parser import load
 
 SPECS = sorted((Path(__file__).resolve().parent.parent / "specs").glob("*.srg"))
 FIREFIGHTING = Path(__file__).resolve().parent.parent / "specs" / "firefighting.srg"

@@ -12,13 +12,13 @@ from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
 from symreg.errors import StrategyFileError
-from symreg.explicit import ExplicitEngine
-from symreg.export import export
-from symreg.parser import load, parse
-from symreg.printer import to_srg
+from symreg.engines.explicit import ExplicitEngine
+from symreg.outputs.export import export
+from symreg.language.parser import load, parse
+from symreg.language.printer import to_srg
 from symreg.strategy import (Controller, ControllerError, content_digest, dumps, execute,
                              from_nodes, read, to_nodes)
-from symreg.symbolic import SymbolicEngine
+from symreg.engines.symbolic import SymbolicEngine
 from symreg.bdd.backend import Backend
 from worlds import worlds
 

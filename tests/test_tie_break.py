@@ -22,17 +22,17 @@ from bruteforce import BruteForce
 from symreg.cli import main
 from symreg.vocabulary import TIE_BREAKS
 from symreg.errors import SymregError
-from symreg.explicit import ExplicitEngine
-from symreg.explicit.arena import INF
-from symreg.parser import parse
-from symreg.printer import to_srg
-from symreg.search import SearchEngine
+from symreg.engines.explicit import ExplicitEngine
+from symreg.engines.explicit.arena import INF
+from symreg.language.parser import parse
+from symreg.language.printer import to_srg
+from symreg.engines.search import SearchEngine
 from symreg.api import compare, make_engine, solve
-from symreg.ctp import to_world
-from symreg.generate import as_spec
-from symreg.report import solution_lines
+from symreg.worlds.ctp import to_world
+from symreg.worlds.generate import as_spec
+from symreg.outputs.report import solution_lines
 from symreg.strategy import read
-from symreg.symbolic import SymbolicEngine
+from symreg.engines.symbolic import SymbolicEngine
 from test_ctp import _random_graph
 from test_engines import outcome, reached
 from worlds import WAREHOUSE, grid_world, worlds
@@ -250,7 +250,7 @@ def test_search_engine_breaks_ties_or_says_why_not(monkeypatch):
                 assert outcome(got) == outcome(ref)
                 assert got.engine == engine
                 assert engine == "search" or "zero-cost" in got.stats["fallback"]
-    import symreg.search.tiebreak as tiebreak
+    import symreg.engines.search.tiebreak as tiebreak
 
     def over_budget(self, roots):
         raise tiebreak.OverBudget

@@ -13,10 +13,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from symreg import plot
+from symreg.outputs import plot
 from symreg.model import OPEN
-from symreg.parser import load, parse
-from symreg.printer import to_srg
+from symreg.language.parser import load, parse
+from symreg.language.printer import to_srg
 from worlds import CUT_OFF, worlds
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -70,7 +70,7 @@ def test_an_unnamed_run_without_values_names_no_python_keyword():
 # ----- a damaged map, a strategy file's method ---------------------------------------------------
 @pytest.fixture(scope="module")
 def imported(tmp_path_factory):
-    from symreg.movingai import import_map, srg_text
+    from symreg.worlds.movingai import import_map, srg_text
     text = srg_text(import_map(MAPS / "room-64-64-16.map", doors=4, seed=0, task="F p1",
                                labels={"p1": (50, 50)}))
     return text
@@ -114,7 +114,7 @@ def test_a_missing_world_file_has_no_position(cli, tmp_path):
 @pytest.fixture(scope="module")
 def rooms40():
     """room-64-64-8 with 40 doors: the free-space plan visits some 5000 knowledge states."""
-    from symreg.movingai import import_map, srg_text
+    from symreg.worlds.movingai import import_map, srg_text
     return parse(srg_text(import_map(MAPS / "room-64-64-8.map", doors=40, seed=0, task="F p1",
                                      labels={"p1": (50, 50)})), "rooms40.srg")
 
@@ -122,8 +122,8 @@ def rooms40():
 def test_a_free_space_plan_too_large_to_value_one_by_one_gives_up_early(rooms40, monkeypatch):
     """Each new knowledge costs the search a whole plan; past a small budget of them it hands
     the plan to the symbolic engine, and its seconds count the try."""
-    import symreg.search as search
-    from symreg.symbolic import SymbolicEngine
+    import symreg.engines.search as search
+    from symreg.engines.symbolic import SymbolicEngine
     plans = []
     real = search.optimistic_plan
     monkeypatch.setattr(search, "optimistic_plan",
@@ -141,7 +141,7 @@ def test_a_free_space_plan_too_large_to_value_one_by_one_gives_up_early(rooms40,
 
 def test_the_free_space_plan_is_one_per_set_of_doors_known_closed():
     """In a door world T_opt(K) depends only on the doors K knows closed."""
-    import symreg.search as search
+    import symreg.engines.search as search
     spec = load(ROOT / "specs" / "firefighting.srg")
     plans = []
     real = search.optimistic_plan
@@ -159,9 +159,9 @@ def test_the_symbolic_engine_decides_an_unwinnable_world_without_the_attractor(m
     """Every door of the room map unknown and the task owed everywhere: the world that closes
     them all defeats every strategy, one graph search says so (the attractor over every
     knowledge took 30 s)."""
-    import symreg.symbolic as symbolic
-    from symreg.movingai import import_map, srg_text
-    from symreg.search import SearchEngine
+    import symreg.engines.symbolic as symbolic
+    from symreg.worlds.movingai import import_map, srg_text
+    from symreg.engines.search import SearchEngine
     spec = parse(srg_text(import_map(MAPS / "room-64-64-8.map", doors="all", seed=0,
                                      task="F p1", labels={"p1": (50, 50)})), "all.srg")
     assert not spec.world.where_possible
@@ -188,7 +188,7 @@ def test_every_play_stands_for_the_runs_in_every_environment(world):
     """Brute force: every environment's run is one of the plays, ending alike at the same
     cost, and each play stands for as many environments as run it (optimistic strategies get
     stuck and loop; where possible they stop)."""
-    from symreg.explicit import ExplicitEngine
+    from symreg.engines.explicit import ExplicitEngine
     from symreg.play import every_play, run
     spec = parse(to_srg(world), "random.srg")
     engine = ExplicitEngine(spec)
@@ -211,7 +211,7 @@ def test_every_play_stands_for_the_runs_in_every_environment(world):
 def test_compare_takes_the_mean_exactly_where_plays_are_few(cli, tmp_path):
     """16.7 M environments, a few hundred plays: the mean over every one, and the seconds of
     the runs in a column of their own."""
-    from symreg.movingai import import_map, srg_text
+    from symreg.worlds.movingai import import_map, srg_text
     world = tmp_path / "rooms24.srg"
     world.write_text(srg_text(import_map(MAPS / "room-64-64-8.map", doors=24, seed=0,
                                          task="F p1", labels={"p1": (50, 50)})))
@@ -250,7 +250,7 @@ def test_a_comparison_a_limit_cut_short_is_shown_and_drawn(cli, tmp_path, paper_
 def test_a_sample_says_so_on_the_plot_and_stops_at_a_share_of_the_solve(cli, srg_file,
                                                                           monkeypatch, compared):
     import symreg.api
-    from symreg.generate import city
+    from symreg.worlds.generate import city
     monkeypatch.setattr(symreg.api, "PLAYS", 0)              # as if the plays were many
     monkeypatch.setattr(symreg.api, "SAMPLE_SHARE", 0.0)     # the least sample
     many = srg_file(to_srg(city(5, 11, 0)), "many.srg")      # 2^11 environments
@@ -282,7 +282,7 @@ def test_a_command_killed_at_its_limit_exits_as_its_rows_say():
     import signal
     import time
 
-    from symreg import deadline
+    from symreg.runtime import deadline
 
     def stuck() -> int:
         deadline.report({"method": "exact"})

@@ -14,12 +14,12 @@ import pytest
 
 from symreg.api import assigned_environment, make_engine, simulate_strategy_file
 from symreg.errors import SymregError
-from symreg.generate import generate
+from symreg.worlds.generate import generate
 from symreg.model import Environment
-from symreg.parser import load
-from symreg.printer import to_srg
+from symreg.language.parser import load
+from symreg.language.printer import to_srg
 from symreg.strategy import read, save
-from symreg.view import page_data, write_page
+from symreg.outputs.view import page_data, write_page
 from worlds import BINDING, TRAP, TWO_DOORS, WAREHOUSE
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -14,12 +14,12 @@ from hypothesis import event, given, note, settings
 from hypothesis import strategies as st
 
 from bruteforce import BruteForce
-from symreg.explicit import ExplicitEngine
-from symreg.parser import parse
-from symreg.printer import to_srg
-from symreg.search import SearchEngine
+from symreg.engines.explicit import ExplicitEngine
+from symreg.language.parser import parse
+from symreg.language.printer import to_srg
+from symreg.engines.search import SearchEngine
 from symreg.strategy import Controller, read
-from symreg.symbolic import SymbolicEngine
+from symreg.engines.symbolic import SymbolicEngine
 from worlds import CUT_OFF, shortcut_world, worlds
 
 ENGINES = {"explicit": ExplicitEngine, "symbolic": SymbolicEngine,

@@ -1,7 +1,7 @@
 """Hypothesis strategies for small random valid worlds, shared by the property tests.
 
 ``worlds(...)`` draws ``World`` objects built directly (``World.__post_init__`` checks rule A3),
-valid in the sense of docs/language.md: every such world can be printed by ``symreg.printer.to_srg`` and
+valid in the sense of docs/language.md: every such world can be printed by ``symreg.language.printer.to_srg`` and
 parsed back unchanged. They are *not* guaranteed to be winnable: filter with the engine if a test
 needs that, or use ``chain=True`` to make every region reachable in the underlying graph.
 
@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 
 from symreg.automaton import translate
 from symreg.model import Door, Edge, Environment, Pattern, Region, World
-from symreg.printer import to_srg
+from symreg.language.printer import to_srg
 
 TASKS = ("F a", "F a & F b", "(!b U a) & F b", "F(a & F b)", "a", "X F a", "F a | F b",
          "true", "false")

@@ -28,7 +28,7 @@ from pathlib import Path
 from statistics import median
 
 from symreg.bench import read_csv
-from symreg.files import write_atomic
+from symreg.runtime.files import write_atomic
 
 ROOT = Path(__file__).resolve().parents[2]
 CURRENT = ROOT / "docs" / "bench" / "current"

@@ -10,7 +10,7 @@ import warnings
 from contextlib import contextmanager
 from typing import Iterable, Optional
 
-from ..errors import ResourceLimit, SymregError
+from symreg.errors import ResourceLimit, SymregError
 
 BACKENDS = ("cudd", "autoref")
 

@@ -18,9 +18,9 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import Iterable, Optional
 
-from ..automaton import TaskAutomaton
-from ..model import Knowledge, World
-from .backend import Backend
+from symreg.automaton import TaskAutomaton
+from symreg.model import Knowledge, World
+from symreg.bdd.backend import Backend
 
 
 def _bits(n: int) -> int:

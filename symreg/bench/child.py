@@ -18,8 +18,8 @@ RESULT_MARK = "SYMREG-BENCH-RESULT "
 
 def child_run(params: dict) -> dict:
     """Generate, solve, measure, in this process."""
-    from ..api import make_engine
-    from ..generate import as_spec, generate, scale_costs
+    from symreg.api import make_engine
+    from symreg.worlds.generate import as_spec, generate, scale_costs
 
     row: dict = {}
     t0 = time.perf_counter()
@@ -52,10 +52,10 @@ def child_run(params: dict) -> dict:
 
 def _preload(params: dict) -> None:
     if params["engine"] in ("explicit", "search", "auto"):
-        import symreg.explicit  # noqa: F401
-        import symreg.search  # noqa: F401
+        import symreg.engines.explicit  # noqa: F401
+        import symreg.engines.search  # noqa: F401
     if params["engine"] != "explicit":
-        import symreg.symbolic  # noqa: F401
+        import symreg.engines.symbolic  # noqa: F401
         if params["backend"] == "cudd":
             import dd.cudd  # noqa: F401
         else:

@@ -8,9 +8,9 @@ import io
 from pathlib import Path
 from typing import Iterable
 
-from ..errors import SymregError
-from ..files import write_atomic
-from .sweep import RUN_KEY
+from symreg.errors import SymregError
+from symreg.runtime.files import write_atomic
+from symreg.bench.sweep import RUN_KEY
 
 COLUMNS = ("family", "size", "doors", "scale", "seed", "engine", "backend", "method", "tie_break",
            "where_possible", "status", "time_limit", "seconds", "wall_seconds", "peak_rss_mb", "bdd_nodes",

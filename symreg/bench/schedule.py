@@ -11,9 +11,9 @@ from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from contextlib import ExitStack
 from typing import Callable, Iterator, Optional
 
-from ..errors import SymregError
-from .supervisor import run_one
-from .sweep import RUN_KEY, BenchConfig
+from symreg.errors import SymregError
+from symreg.bench.supervisor import run_one
+from symreg.bench.sweep import RUN_KEY, BenchConfig
 
 LOCAL = ""   # dask= this: a local Dask cluster instead of a scheduler's address
 

@@ -7,7 +7,7 @@ import math
 from statistics import median
 from typing import Optional
 
-from .results import columns
+from symreg.bench.results import columns
 
 GROUP = ("family", "size", "doors", "scale", "engine", "backend", "method", "tie_break",
          "where_possible")

@@ -19,8 +19,8 @@ import threading
 import time
 from typing import Optional
 
-from .child import RESULT_MARK
-from .sweep import RUN_KEY
+from symreg.bench.child import RESULT_MARK
+from symreg.bench.sweep import RUN_KEY
 
 POLL_SECONDS = 0.05
 CPU_MARGIN_SECONDS = 2   # a child uses one core: its CPU time never passes its wall time

@@ -5,8 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Optional
 
-from ..errors import SymregError
-from ..generate import FAMILIES, capacity
+from symreg.errors import SymregError
+from symreg.worlds.generate import FAMILIES, capacity
 
 # What names one run: a row of the CSV is keyed by these.
 RUN_KEY = ("family", "size", "doors", "scale", "seed", "engine", "backend", "method",

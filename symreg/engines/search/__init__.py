@@ -1,0 +1,426 @@
+"""The search engine: exact minimum regret by a bounded AND-OR search over knowledge states.
+
+For every world: in door worlds winning is monotone and B(K) a single-world distance (Fact 3);
+with successor patterns B(K) is a shortest path in one completion of K where the winning-move
+restriction cannot bind, and otherwise the winning region comes from the symbolic attractor
+(``winning.py``). Its work follows the strategy it proves, not the number of
+knowledge sets: per knowledge, fixed-world distances give a lower and an upper bound on the
+regret-to-go (``rows.py``, ``bounds.py``), null-window tests with memoised bounds close the gap
+(``game.py``), and the strategy is evaluated exactly (``evaluate.py``, ``bounded.py``).
+Methods ``exact`` and ``worst-case`` are solved so, their ties broken among the attaining moves
+where that is affordable (``tiebreak.py``); ``optimistic`` is the free-space planner's plan per
+knowledge; ``paper`` (Algorithm 1 needs every value layer) goes to the symbolic engine, and
+the solution says so (``fallback``).
+"""
+
+from __future__ import annotations
+
+import resource
+import sys
+import time
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Callable, Optional
+
+from symreg.pipeline import expected
+from symreg.engines.base import check_method, check_tie_break, least_worst_case
+from symreg.errors import ResourceLimit
+from symreg.engines.explicit.methods import optimistic_plan
+from symreg.model import Spec
+from symreg.play import run
+from symreg.runtime.progress import SILENT, Progress
+from symreg.reason import unwinnable_reason
+from symreg.result import Evaluation, ExpectedCost, Run, Solution
+from symreg.engines.symbolic import SymbolicStrategy
+from symreg.engines.symbolic.layers import extract, value_layers
+from symreg.vocabulary import Method, Strategy
+from symreg.engines.search.arena import Key, build
+from symreg.engines.search.bounded import bounded_evaluation
+from symreg.engines.search.evaluate import Plays, visit
+from symreg.engines.search.game import Game, OverBudget
+from symreg.engines.search.product import reversible
+from symreg.engines.search.rows import INF
+from symreg.engines.search.strategy import SearchStrategy
+from symreg.engines.search.tiebreak import TieBreak
+
+
+EVALUATION_BUDGET = 50_000_000
+"""Vertices times product states the one-by-one evaluation may visit before the symbolic one
+takes over (each new knowledge there may cost a distance over the product graph)."""
+
+PLAN_BUDGET = 50_000
+"""The same for the free-space plan, whose new knowledges each cost a whole plan (a distance
+over the product graph in Python): past it the symbolic evaluation is the faster
+(docs/bench/decisions.md)."""
+
+TIE_BREAK_ALLOWANCE = 20_000
+"""Tests and vertices the tie-break may always spend, where half the search's is less
+(docs/bench/decisions.md, "The tie-break's allowance")."""
+
+PLANNER_ALLOWANCE = 2_000
+"""Tests the worst-case method's strategy may always cost (its search and its tie-break), where
+a quarter of the exact search's is less (docs/bench/decisions.md, "The worst-case method's
+strategy, certified")."""
+
+
+class Delegated(Exception):
+    """The symbolic engine solves the world instead; ``reason`` goes to ``fallback``. The
+    solution's seconds are the whole solve's: the bounds' count in, and where ``searched`` (a
+    first try, or a strategy too large to value) the search's too."""
+
+    def __init__(self, reason: str, searched: bool = False):
+        super().__init__(reason)
+        self.reason, self.searched = reason, searched
+
+
+@dataclass
+class Searched:
+    """The game solved from the start, and its size when the search ended."""
+    game: Game
+    value: float
+    tests: int
+    thresholds: int
+    vertices: int
+
+
+@dataclass
+class Chosen:
+    """The strategy to evaluate: ``choose`` on keys, ``table`` its remembered moves with the
+    sure-edge plan elsewhere (None: the free-space plan). ``score``: the tie-break's, where it
+    broke the ties; ``unbroken``: why it did not. ``plays``: the strategy's vertices where they
+    were found already (``evaluate.visit``; where ties stay unbroken, None: it visits too many
+    for that)."""
+    choose: Callable[[Key], int]
+    table: Optional[dict]
+    score: Optional[float] = None
+    unbroken: Optional[str] = None
+    plays: Plays | Evaluation | None = None
+
+
+@dataclass
+class Evaluated:
+    """The strategy evaluated, and which way (``"search"``, ``"bounded"``, ``"symbolic"``);
+    ``plays``: its vertices, where the way found them."""
+    strategy: Strategy
+    evaluation: Evaluation
+    way: str
+    plays: Optional[Plays] = None
+
+
+class SearchEngine:
+    name = "search"
+
+    def __init__(self, spec: Spec, backend: str = "cudd", progress: Progress = SILENT,
+                 max_memory: Optional[int] = None, budget: Optional[int] = None):
+        """``budget``: a first try of at most that many tests and a vertex-by-vertex
+        evaluation, after which the symbolic engine solves the world instead (``auto.py``)."""
+        t0 = time.perf_counter()
+        self.budget = budget
+        self.spec, self.world, self.dfa = spec, spec.world, spec.automaton
+        self.backend, self.progress, self.max_memory = backend, progress, max_memory
+        self._fallback = None
+        self.phases = {}
+        if self.world.where_possible and not reversible(self.world, self.dfa):
+            self.arena = None       # its bounds need every vertex winning (docs/design.md)
+            self._winnable = self._symbolic().winnable
+            return
+        with progress.phase("bounds"):
+            self.arena = arena = build(self.world, self.dfa, backend, max_memory)
+            self.roots = arena.roots()
+            region = arena.best.region
+            if region is not None:
+                self._winnable = all(v in region for v in self.roots)
+            else:
+                self._winnable = self.world.where_possible or all(    # monotone winning
+                    arena.dist.pessimistic(opened, s) < INF for s, _, opened in self.roots)
+        self.phases = {"bounds": time.perf_counter() - t0}
+
+    def _symbolic(self):
+        if self._fallback is None:
+            from symreg.engines.symbolic import SymbolicEngine
+            self._fallback = SymbolicEngine(self.spec, backend=self.backend,
+                                            progress=self.progress, max_memory=self.max_memory)
+        return self._fallback
+
+    def _check_memory(self) -> None:
+        """--max-memory for pure Python: the peak resident size, read every thousand tests."""
+        if self.max_memory is None:
+            return
+        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+        if peak > self.max_memory:
+            raise ResourceLimit(f"the search reached the memory limit of "
+                                f"{self.max_memory // 2**20} MiB; raise --max-memory or try a "
+                                "smaller world")
+
+    @property
+    def winnable(self) -> bool:
+        return self._winnable
+
+    # ----- methods ---------------------------------------------------------------------------
+    def solve(self, method: Method, tie_break: Optional[str] = None) -> Solution:
+        tie_break = check_tie_break(check_method(method, self.world), tie_break)
+        start = time.perf_counter()
+        try:
+            solution = self._solve(method, tie_break, start)
+        except Delegated as delegated:
+            tried = sum(self.phases.values()) + (time.perf_counter() - start
+                                                 if delegated.searched else 0.0)
+            solution = self._symbolic().solve(method, tie_break)
+            solution.stats["fallback"] = f"symbolic engine: {delegated.reason}"
+            if tried:
+                solution.seconds += tried
+                solution.stats.setdefault("phases", {})["search_first_try"] = round(tried, 4)
+            return solution
+        return least_worst_case(solution, lambda: self._worst_case_method(solution))
+
+    def _worst_case_method(self, solution: Solution) -> Optional[Solution]:
+        """The worst-case method's solution under the worst-case tie-break, within a quarter
+        of the exact search's tests (or ``PLANNER_ALLOWANCE``): past it, where its ties stay
+        unbroken, or where its value is not below ``solution``'s worst case (its tie-break and
+        evaluation are then not worth it), None (``engine.least_worst_case``)."""
+        budget, self.budget = self.budget, max(PLANNER_ALLOWANCE, solution.stats["tests"] // 4)
+        try:
+            planner = self._solve("worst-case", "worst-case", time.perf_counter(),
+                                  below=solution.evaluation.worst_case_cost)
+        except Delegated:
+            return None
+        finally:
+            self.budget = budget
+        return planner if planner is not None and planner.tie_break == "worst-case" else None
+
+    def _solve(self, method: Method, tie_break: Optional[str], start: float,
+               below: float = INF) -> Optional[Solution]:
+        """The search's solution, or Delegated where the symbolic engine is to solve it; None
+        where the method's value is not ``below`` (the rest is not worth it)."""
+        if self.arena is None:
+            raise Delegated("a task where possible in a world where a move may not be undone "
+                            "is solved by the symbolic layers")
+        if method == "paper":
+            raise Delegated("Algorithm 1 iterates over every value layer")
+        if tie_break not in (None, "none") and any(e.cost == 0 for e in self.world.edges):
+            raise Delegated("the tie-break's recursion needs every edge cost positive "
+                            "(zero-cost edges)")
+        if not self._winnable:
+            return Solution(world=self.world.name, method=method, engine=self.name,
+                            tie_break=tie_break, winnable=False, reason=self.unwinnable_reason(),
+                            seconds=sum(self.phases.values()), stats=self._stats())
+        limit = sys.getrecursionlimit()
+        sys.setrecursionlimit(max(limit, 200_000))
+        try:
+            searched = None if method == "optimistic" else self._search(method)
+            if searched is not None and searched.value >= below:
+                return None
+            t0 = time.perf_counter()
+            chosen = self._choose(searched, tie_break)
+            t1 = time.perf_counter()
+            with self.progress.phase("exact evaluation"):
+                evaluated = self._evaluate(searched, chosen)
+        except OverBudget:      # only a first try has a budget that is not caught below
+            raise Delegated(f"the first try ran past its budget of {self.budget} tests or its "
+                            "vertex-by-vertex evaluation", searched=True) from None
+        finally:
+            sys.setrecursionlimit(limit)
+        t2 = time.perf_counter()
+        evaluation = evaluated.evaluation
+        if method == "exact" and evaluation.regret != searched.value:
+            raise AssertionError(f"search value {searched.value} but strategy regret "
+                                 f"{evaluation.regret}")
+        if chosen.score is not None and chosen.score != (
+                evaluation.worst_case_cost if tie_break == "worst-case"
+                else evaluation.best_case_cost):
+            raise AssertionError(f"tie-break score {chosen.score} but the strategy's "
+                                 f"{tie_break} cost differs")
+        phases = dict(self.phases, synthesis=t0 - start, evaluation=t2 - t1)
+        if searched is not None and tie_break != "none":
+            phases["tie_break"] = t1 - t0
+        return Solution(world=self.world.name, method=method, engine=self.name, winnable=True,
+                        tie_break="none" if chosen.unbroken else tie_break,
+                        evaluation=evaluation, strategy=evaluated.strategy,
+                        expected=self._expected(evaluated.plays),
+                        seconds=sum(phases.values()),
+                        stats=self._stats(searched, chosen, evaluated.way, phases))
+
+    def _search(self, method: Method) -> Searched:
+        """The regret game (exact) or the cost game (worst-case) solved from the start."""
+        progress = self.progress
+
+        def checkpoint() -> None:   # every thousand tests: the memory limit, the test count
+            self._check_memory()
+            progress.tests(game.tests)
+        game = Game(self.arena, "regret" if method == "exact" else "cost", checkpoint,
+                    self.budget)
+        thresholds = []
+        bounds = [game.bounds(v) for v in self.roots]   # the value lies between them
+        with progress.phase(f"{method} strategy: tests between the bounds", unit="tests",
+                            bracket=(max(lo for lo, _ in bounds), max(hi for _, hi in bounds))):
+            value = game.value(self.roots, progress=lambda b: (
+                thresholds.append(b), progress.narrow(lo=b)))
+        return Searched(game, value, game.tests, len(thresholds) + 1, len(game.lo))
+
+    def _choose(self, searched: Optional[Searched], tie_break: Optional[str]) -> Chosen:
+        """The free-space plan (no search), the search's own strategy, or the tie-broken one."""
+        if searched is None:
+            return Chosen(self._free_space_plan(), None)
+        game = searched.game
+        if tie_break == "none":
+            return Chosen(game.choose, game.move)
+        return self._tie_break(searched, tie_break)
+
+    def _tie_break(self, searched: Searched, order: str) -> Chosen:
+        """The tie-broken strategy (``tiebreak.py``), or the search's own where the tie-break
+        would cost more than half what the search did, in tests and in vertices, or
+        ``TIE_BREAK_ALLOWANCE`` where that is more. Where the search's own strategy visits more
+        than twice those vertices (facts seen on the way multiply them), so does the part of
+        the arena where moves attain the value: ties stay unbroken, and the bounded evaluation
+        values it. Its vertices are found first and valued only if the tie-break gives up
+        (docs/bench/decisions.md, "The tie-break's allowance"). The tie-broken strategy is
+        returned unless the search's own, of least regret too, has a smaller score."""
+        game = searched.game
+        tests = vertices = max(TIE_BREAK_ALLOWANCE, game.tests // 2)
+        moves = dict(game.move)     # the search's own strategy (the tie-break adds moves)
+        visits = min(2 * vertices, EVALUATION_BUDGET // self.arena.graph.states)
+        own = visit(self.arena, game.choose, self.roots, visits)
+        if own is None:
+            if self.budget is not None:
+                raise OverBudget
+            return Chosen(game.choose, game.move, unbroken=(
+                "the search's strategy visits too many knowledge states to compare strategies "
+                "on them; --engine symbolic breaks ties"))
+        tie, budget = TieBreak(game, order, vertices), game.budget
+        game.budget = game.tests + tests if budget is None else budget
+        try:
+            with self.progress.phase(f"tie-break: least {order} cost"):
+                score = tie.solve(self.roots)
+        except OverBudget:
+            if self.budget is not None:
+                raise
+            return Chosen(lambda key: game.choose(key, moves), moves, unbroken=(
+                f"the moves attaining the value need more than {tests} tests or {vertices} "
+                "vertices to compare; --engine symbolic breaks ties"),
+                plays=own)
+        finally:
+            game.budget = budget
+        best = Chosen(tie.choose, {**game.move, **tie.choice}, score=score)
+        if isinstance(own, Plays):      # the search's own strategy, if cheaper still
+            worst, least = own.costs()
+            cost = worst if order == "worst-case" else least
+            if cost < best.score:
+                best = Chosen(lambda key: game.choose(key, moves), moves, score=cost, plays=own)
+        return best
+
+    def _evaluate(self, searched: Optional[Searched], chosen: Chosen) -> Evaluated:
+        """The strategy and its exact evaluation: vertex by vertex within the budget, else by
+        the bounded searches over its plays, else on BDDs. A tie-broken strategy is valued
+        vertex by vertex without a budget: it visits only vertices its recursion scored,
+        within that recursion's budget, and the other two ways value the search's own
+        strategy. Where ties stay unbroken ``_tie_break`` tried the first way already, within
+        its own budget: where the bounded searches cannot value the strategy (the task owed
+        where possible, or the cost game), it is tried again within the evaluation's."""
+        budget = (PLAN_BUDGET if searched is None else EVALUATION_BUDGET) // self.arena.graph.states
+        bounded = searched is not None and not searched.game.cost_game \
+            and not self.world.where_possible     # (pending doors may stop)
+        plays = chosen.plays
+        if plays is None and (chosen.unbroken is None or not bounded):
+            plays = visit(self.arena, chosen.choose, self.roots,
+                          INF if chosen.score is not None else budget)
+        strategy = SearchStrategy(self.arena, chosen.choose, chosen.table)
+        if isinstance(plays, Plays):
+            return Evaluated(strategy, plays.evaluation(), "search", plays)
+        if plays is not None:       # where the strategy fails
+            return Evaluated(strategy, plays, "search")
+        if self.budget is not None:
+            raise OverBudget
+        if searched is None:
+            raise Delegated("the free-space plan visits too many knowledge states to evaluate "
+                            "them one by one", searched=True)
+        game = searched.game
+        if bounded:
+            evaluation = bounded_evaluation(game, self.roots, searched.value, budget)
+            if evaluation is not None:
+                return Evaluated(strategy, evaluation, "bounded")
+        if not self.arena.atoms.monotone:   # the symbolic sure-edge plan lacks passages ours has
+            raise Delegated("the strategy visits too many knowledge states to evaluate them "
+                            "one by one", searched=True)
+        symbolic = self._as_bdd(game)
+        return Evaluated(symbolic, self._symbolic().evaluate(symbolic), "symbolic")
+
+    def _expected(self, plays: Optional[Plays]) -> Optional[ExpectedCost]:
+        """The expected cost on the vertices the evaluation found, where the world has one and
+        they were found: the walk over named vertices (``expected.py``, for every engine)
+        would find them again, slower."""
+        world = self.world
+        if plays is None or not expected.applies(world) or expected.unknown_chance(world):
+            return None
+        start = time.perf_counter()
+        value = plays.expected([d.p_closed for d in world.doors])
+        return ExpectedCost(value, None, time.perf_counter() - start)
+
+    def _free_space_plan(self):
+        """The optimistic method: the explicit engine's canonical plan in T_opt(K), per K; in
+        a door world T_opt(K) depends only on the doors K knows closed, so one plan serves
+        every K with the same ones."""
+        world, g, atoms = self.world, self.arena.graph, self.arena.atoms
+        plan = lru_cache(maxsize=None)(lambda k: optimistic_plan(world, self.dfa, k))
+
+        def choose(key: Key) -> int:
+            x, q = divmod(key[0], g.nq)
+            if q in g.accepting:
+                return -1
+            _, known, opened = key
+            k = atoms.knowledge(known & ~opened, 0) if atoms.monotone else \
+                atoms.knowledge(known, opened)
+            target = plan(k).get((world.region_names[x], q))
+            return -1 if target is None else world.region_index[target]
+        return choose
+
+    def _as_bdd(self, game: Game) -> SymbolicStrategy:
+        """The search's strategy over the symbolic encoding: its proving moves, and elsewhere
+        the canonical sure-edge plan (any shortest sure-edge plan keeps the bounds U)."""
+        sym = self._symbolic()
+        enc, bdd, nq = sym.enc, sym.bdd, self.arena.graph.nq
+        with bdd.guard():
+            table = bdd.false
+            for key, t in sorted(game.move.items()):
+                x, q = divmod(key[0], nq)
+                table |= bdd.cube(enc.layout.move(x, q, self.arena.atoms.knowledge(*key[1:]), t))
+            sure = value_layers(sym.arena, lambda c: enc.accepting, [0], reveal="none")
+            plan = extract(sym.arena, sure, reveal="none")
+            return SymbolicStrategy(enc, table | (plan & ~bdd.exist(list(enc.layout.xp), table)))
+
+    def _stats(self, searched: Optional[Searched] = None, chosen: Optional[Chosen] = None,
+               way: Optional[str] = None, phases: Optional[dict] = None) -> dict:
+        """The solution's statistics (docs/usage.md), built once from the results."""
+        best = self.arena.best
+        stats = {"b_method": "winning-paths" if best.binding else "fact3"
+                 if self.arena.atoms.monotone else "completion-paths", "bdd_nodes": None,
+                 "backend": None, "path_searches": self.arena.dist.searches}
+        if searched is not None:
+            stats.update(tests=searched.tests, thresholds=searched.thresholds,
+                         vertices=searched.vertices)
+        if chosen is not None and chosen.unbroken is not None:
+            stats["ties_unbroken"] = chosen.unbroken
+        if way is not None:
+            stats["evaluation"] = way
+        if phases is not None:
+            stats["phases"] = {k: round(v, 4) for k, v in phases.items()}
+        return stats
+
+    # ----- execution in one world ---------------------------------------------------------
+    def run(self, strategy, actual: tuple[int, ...], name: str = "") -> Run:
+        if self.arena is None:
+            return self._symbolic().run(strategy, actual, name)
+        return run(self.world, self.dfa, strategy.choose, actual, name,
+                   self.best_response_cost(actual))
+
+    def best_response_cost(self, actual: tuple[int, ...]) -> Optional[int]:
+        if self.arena is None:
+            return self._symbolic().best_response_cost(actual)
+        if not self._winnable:
+            return None
+        known, opened = self.arena.atoms.masks(actual)
+        if self.arena.best.hopeless(known & ~opened):
+            return 0            # the task is impossible in this world
+        return int(self.arena.best.cost(known & ~opened))
+
+    def unwinnable_reason(self) -> str:
+        return unwinnable_reason(self.world, self.dfa)

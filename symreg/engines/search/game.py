@@ -1,0 +1,345 @@
+"""The regret game on knowledge vertices, solved by null-window tests with memoised bounds.
+
+A vertex is a key ``(s, known, opened)`` (``arena.py``). Its value V is the min-max cost-to-go
+with a terminal payoff: -B(K) for the regret game, 0 for the cost game of the worst-case
+planner. Each vertex keeps a proven interval lo <= V <= hi, first [d_opt - B, d_pess - B].
+``test(v, b)`` decides V(v) <= b and is fail-soft: a result r <= b proves V(v) <= r (the move
+that proves it is remembered), r > b proves V(v) >= r. The root's threshold walks up from its
+lower bound until a test succeeds (MTD(f), from below), galloping and then bisecting once the
+walk is long (``value``); where the proven bounds meet is the value.
+
+Cycles. With positive costs a revisit has a smaller threshold, so the recursion ends. A
+zero-cost cycle is cut: the revisited vertex fails. Such a failure depends on the path, so it
+is returned but never memoised; it is still sound at the root, because an optimal positional
+strategy exists whose plays never repeat a vertex (along its plays the value, then the rank in
+its layer's zero-cost attractor, strictly decreases), and the search over repetition-free
+strategy trees finds it. Proven upper bounds never depend on the path.
+"""
+
+from __future__ import annotations
+
+from typing import Callable, Literal, Optional
+
+from symreg.engines.search.arena import Arena, Key
+from symreg.engines.search.rows import INF
+
+Payoff = Literal["regret", "cost"]
+CHECK_EVERY = 1 << 10   # tests between checkpoints (memory limit, progress)
+WALK = 32
+"""Thresholds walked up one proven step at a time before the walk gallops and bisects."""
+
+
+class OverBudget(Exception):
+    """A bounded piece of work (tests, or an evaluation's vertices) ran past its budget."""
+
+
+class Game:
+    def __init__(self, arena: Arena, payoff: Payoff, checkpoint: Callable[[], None],
+                 budget: Optional[int] = None):
+        self.arena, self.dist, self.best = arena, arena.dist, arena.best
+        self.cost_game = payoff == "cost"
+        self.payoff = arena.best.cost
+        self.lo: dict[Key, float] = {}
+        self.hi: dict[Key, float] = {}
+        self.move: dict[Key, int] = {}     # the move proving ``hi``, where it beats the plan
+        self.path: dict[Key, float] = {}   # the vertices being tested, with their thresholds
+        self.probed: dict[Key, int] = {}   # the gates shut so far (-1: every one)
+        self.probe = not self.cost_game and not arena.best.binding
+        self.checkpoint, self.budget = checkpoint, budget
+        self.tests = 0
+
+    # ----- the bounds --------------------------------------------------------------------
+    def bounds(self, key: Key) -> tuple[float, float]:
+        """The proven interval, first [L, U]."""
+        return self.lower(key), self.upper(key)
+
+    def lower(self, key: Key) -> float:
+        """The proven lower bound, first L = d_opt - B(K): in a completion of K attaining B(K)
+        (for doors T_opt(K)) no play costs less than d_opt, and it ends with B(K_end) = B(K).
+        Refinements of K tighten it for the vertices a test expands (``_closing``); for every
+        vertex ranked they cost more distances than they save (docs/bench/decisions.md, "A lazy
+        closing refinement"). In the cost game of a door world L = U: the world that closes
+        every unknown door costs d_pess; with patterns its L is d_opt."""
+        lo = self.lo.get(key)
+        if lo is None:
+            s, known, opened = key
+            closed = known & ~opened
+            if self.best.where_possible:
+                lo = self._lower_where_possible(key)
+            elif self.cost_game and self.arena.atoms.monotone:
+                lo = self.upper(key)
+            elif self.cost_game:
+                lo = self.dist.optimistic(closed, s)
+            else:
+                lo = self.dist.optimistic(closed, s) - self.payoff(closed)
+            self.lo[key] = lo
+        return lo
+
+    def _lower_where_possible(self, key: Key) -> float:
+        """L for a task where possible (docs/design.md, "Tasks where possible"): 0 at a
+        hopeless vertex, which ends the play; elsewhere the environment may play T_opt(K),
+        where the task must be done (d_opt - B, or d_opt in the cost game), or, where some
+        completion of K is impossible, the one closing every unknown door, where the robot
+        stops only after the proof of ``_proof``. In the cost game a finite d_pess is exact:
+        the world closing every unknown door allows the task and costs that."""
+        d, (s, known, opened) = self.dist, key
+        closed = known & ~opened
+        lo = d.optimistic(closed, s)    # (first: B then finds the row this makes)
+        if self.best.hopeless(closed):
+            return 0
+        lo -= 0 if self.cost_game else self.payoff(closed)
+        if d.pessimistic(opened, self.arena.graph.start) == INF:
+            lo = max(lo, self._proof(s // self.arena.graph.nq, known, opened))
+        elif self.cost_game:
+            lo = self.upper(key)
+        return lo
+
+    def _proof(self, x: int, known: int, opened: int) -> float:
+        """What a robot at region x pays, at least, to learn that the task is impossible in
+        the completion of K that closes every door it does not know (there the task is
+        impossible, and the robot stops only once K is hopeless): it must see every door
+        whose opening alone would allow the task, from regions it reaches through open
+        passages. The regions that alone see such a door must all be visited: a walk through
+        them costs at least their spanning tree's (docs/design.md, "Tasks where possible")."""
+        d, seen = self.dist, self.arena.atoms.seen
+        if not self.arena.atoms.monotone:
+            return 0
+        seers: dict[int, list[int]] = {}        # a critical atom -> the regions that see it
+        nearest = 0
+        for t, dt in d.reach(x, opened):        # nearest first
+            new = seen[t] & ~known
+            while new:
+                a = new & -new
+                new ^= a
+                if a in seers:
+                    seers[a].append(t)
+                elif d.critical(opened, a):
+                    seers[a], nearest = [t], dt
+        must = {ts[0] for ts in seers.values() if len(ts) == 1}
+        return max(nearest, self._tree(x, must, opened))
+
+    def _tree(self, x: int, regions: set[int], opened: int) -> float:
+        """The weight of a minimum spanning tree of x and ``regions`` (Prim's), over the
+        distances through the passages ``opened`` leaves."""
+        todo, weight, u = set(regions) - {x}, 0, x
+        best = {t: INF for t in todo}
+        while todo:
+            for t, dt in self.dist.reach(u, opened):
+                if t in todo and dt < best[t]:
+                    best[t] = dt
+            u = min(todo, key=best.__getitem__)
+            weight += best.pop(u)
+            todo.discard(u)
+        return weight
+
+    def refined(self, closed: int, s: int) -> float:
+        """The lower bound any refinement K' of K (its atoms known false ``closed``) gives at
+        s: the environment may play a completion of K' attaining B(K'), or, where K' is
+        hopeless, one in which the robot stops."""
+        lo = self.dist.optimistic(closed, s)
+        if self.best.hopeless(closed):
+            return 0
+        return lo - self.payoff(closed)
+
+    def upper(self, key: Key) -> float:
+        """The proven upper bound, first U = d_pess - B(K): the sure-edge plan costs d_pess,
+        and B only grows along a play. Computed only for vertices a test reaches (most
+        vertices are only ranked by L)."""
+        hi = self.hi.get(key)
+        if hi is None:
+            s, known, opened = key
+            sure, region = self.dist.pessimistic(opened, s), self.best.region
+            won = sure < INF if region is None else key in region
+            if self.best.where_possible:    # every vertex wins; a hopeless one ends the play
+                won = True
+                if self.best.hopeless(known & ~opened):
+                    self.hi[key] = 0
+                    return 0
+            if not won:                 # outside W
+                hi = self.lo[key] = INF
+            elif sure == INF:           # W, where the robot must look first: no plan yet
+                hi = INF
+            else:
+                hi = sure - (0 if self.cost_game else self.payoff(known & ~opened))
+            self.hi[key] = hi
+        return hi
+
+    def _closing(self, key: Key, b: float) -> float:
+        """L again, before a vertex is expanded, in refinements K' of K that shut the unknown
+        gates of the optimistic path (``_blocking``), then those of the optimistic path of K',
+        until it has none, and gives the best bound: any K' gives d_opt(K') - B(K'), as the
+        environment may play a completion of K' attaining B(K'). Shutting until none is left
+        keeps the refutations few where the regret is high, and lazily: it stops once the bound
+        refutes ``b`` and goes on from the gates shut so far when a later test needs more. Not
+        where B needs the winning-move restriction: there each B is a search of its own
+        (docs/bench/decisions.md, "A lazy closing refinement")."""
+        s, known, opened = key
+        closed = known & ~opened
+        best, shut = self.lo[key], self.probed.get(key, 0)
+        while best <= b:
+            more = self._blocking(known | shut, closed | shut, s)
+            if not more:
+                self.probed[key] = -1
+                return best
+            shut |= more
+            best = max(best, self.refined(closed | shut, s))
+        self.probed[key] = shut
+        return best
+
+    def _blocking(self, known: int, closed: int, s: int) -> int:
+        """The atoms known false in a refinement of K that shuts each gated passage of the
+        optimistic path from s whose fact K does not know: the door closed, the pattern at its
+        lowest value without the passage."""
+        g, owner = self.arena.graph, self.arena.atoms.owner
+        extra, nq, gates, step, accepting = 0, g.nq, g.gates, g.step, g.accepting
+        following = self.dist.table(self.arena.atoms.all & ~closed)[1]
+        x, q = divmod(s, nq)
+        while q not in accepting:
+            t = following[x * nq + q]
+            if t < 0:
+                break
+            gate = gates[x][t]
+            if gate:
+                atoms = owner[gate.bit_length() - 1]
+                if not (known | extra) & atoms:
+                    keep = atoms & ~gate
+                    extra |= atoms & ~(keep & -keep)
+            x, q = t, step[q][t]
+        return extra
+
+    # ----- the search --------------------------------------------------------------------
+    def value(self, roots: list[Key], progress=None) -> float:
+        """max over ``roots`` of V, with every root's proving moves remembered. The threshold
+        walks up from the lower bound while its steps are few; a long walk (the regret far
+        above L, as where no passage is sure) gallops, then bisects between the proven bounds
+        (docs/bench/decisions.md, "Thresholds that gallop")."""
+        lo, hi = max(self.lower(v) for v in roots), INF
+        walked, gap = 0, 1
+        while lo < hi:
+            if walked < WALK:
+                b = lo
+            elif hi == INF:
+                b, gap = lo + gap, 2 * gap
+            else:
+                b = (lo + hi) // 2
+            failed = self._test_roots(roots, b)
+            if failed is None:              # every root within b: its proof is remembered
+                hi = max(self.hi[v] for v in roots)
+            else:
+                lo = failed
+                if progress:
+                    progress(lo)
+            walked += 1
+        return lo
+
+    def _test_roots(self, roots: list[Key], b: float) -> Optional[float]:
+        """None if V <= b at every root, else the proven lower bound r > b of one that fails."""
+        for v in sorted(roots, key=lambda u: -self.lower(u)):
+            r, _ = self.test(v, b)
+            if r > b:
+                return r
+        return None
+
+    def test(self, key: Key, b: float) -> tuple[float, bool]:
+        """(r, clean): fail-soft answer to V(key) <= b; ``clean`` when no cycle cut decided it.
+        A proven upper bound that answers it first: it needs no distance (the tie-break asks
+        again of vertices the search proved)."""
+        hi = self.hi.get(key)
+        if hi is not None and hi <= b:
+            return hi, True
+        lo = self.lower(key)
+        if lo > b:
+            return lo, True
+        hi = self.upper(key)
+        if hi <= b:
+            return hi, True
+        lo = self.lo[key]               # (INF if U found the vertex losing)
+        if lo > b:
+            return lo, True
+        if self.probe and self.probed.get(key, 0) >= 0:
+            lo = self.lo[key] = max(lo, self._closing(key, b))
+            if lo > b:
+                return lo, True
+        outer = self.path.get(key)
+        if outer is not None and outer <= b:    # back on a zero-cost cycle
+            return b + 1, False
+        self.tests += 1
+        if self.tests % CHECK_EVERY == 0:
+            self.checkpoint()
+        if self.budget is not None and self.tests > self.budget:
+            raise OverBudget
+        self.path[key] = b
+        try:
+            return self._expand(key, b)
+        finally:
+            if outer is None:
+                del self.path[key]
+            else:
+                self.path[key] = outer
+
+    def _expand(self, key: Key, b: float) -> tuple[float, bool]:
+        """Tries the leaps from key in the order of a bound that needs no new distance row:
+        L where its end with everything newly seen open (K's closed atoms) was memoised, else
+        d_opt - B at its end under K. The outcomes' own bounds, asked only of a leap that is
+        tried, mostly need new rows."""
+        _, known, opened = key
+        closed, lo, monotone = known & ~opened, self.lo.get, self.arena.atoms.monotone
+        ordered = []
+        for w, path, new in self.arena.leaps(key):
+            memo = lo((path[-1], known | new, opened | new)) if monotone else None
+            ordered.append((w + (self.refined(closed, path[-1]) if memo is None else memo),
+                            path, w, new))
+        ordered.sort(key=lambda m: m[:2])
+        failed, clean = INF, True
+        for first, path, w, new in ordered:
+            if first > b:
+                failed = min(failed, first)
+                continue
+            outs = sorted(((self.lower(u), u) for u in self.arena.outcomes(key, path[-1], new)),
+                          reverse=True)
+            if w + outs[0][0] > b:
+                failed = min(failed, w + outs[0][0])
+                continue
+            worst, refuted = -INF, None
+            for _, u in outs:
+                r, c = self.test(u, b - w)
+                if r > b - w:
+                    refuted = (w + r, c)
+                    break
+                worst = max(worst, r)
+            if refuted is None:
+                self._remember(key, path, w + worst)
+                return w + worst, True
+            failed = min(failed, refuted[0])
+            clean = clean and refuted[1]
+        if clean and failed > self.lo[key]:
+            self.lo[key] = failed
+        return failed, clean
+
+    def _remember(self, key: Key, path: list[int], val: float) -> None:
+        """A proven leap: the bound and first step at key, and at each state on its path (same
+        K) what remains of it, where that beats what it has. A state's remembered bound is at
+        least its step's cost plus the next state's, and bounds only fall, so the remembered
+        steps lead to the leap's end or to a better one, never round a loop."""
+        s, known, opened = key
+        nq, out = self.arena.graph.nq, self.arena.graph.out
+        for nxt in path:
+            if val < self.upper(key):   # (a revisit on a cycle may have lowered it)
+                self.hi[key], self.move[key] = val, nxt // nq
+            elif key[0] != s:
+                break
+            t = nxt // nq
+            val -= next(w for u, w, _ in out[key[0] // nq] if u == t)
+            key = (nxt, known, opened)
+
+    # ----- the strategy ------------------------------------------------------------------
+    def choose(self, key: Key, moves: Optional[dict] = None) -> int:
+        """The remembered move (in ``moves``, a copy of ``move`` taken earlier, if given), else
+        the first step of the sure-edge plan (-1: stop)."""
+        t = (self.move if moves is None else moves).get(key)
+        if t is not None:
+            return t
+        s, _, opened = key
+        if s % self.arena.graph.nq in self.arena.graph.accepting:
+            return -1
+        return self.dist.plan(opened, s)
