@@ -11,8 +11,10 @@ import time
 from dataclasses import dataclass, replace
 from typing import Iterable, Iterator, Optional
 
-from symreg.pipeline import expected
-from symreg.engines.base import Engine, check_method, check_tie_break
+from symreg.engines.base import EngineOptions
+from symreg.pipeline.checks import check_tie_break
+from symreg.pipeline.pick import ENGINES
+from symreg.pipeline.solver import Solver
 from symreg.vocabulary import METHODS, TIED_METHODS
 from symreg.errors import SymregError
 from symreg.language.facts import DoorValue, Values, read_value
@@ -21,66 +23,29 @@ from symreg.outputs.notebook import comparison_html   # and how solutions and ru
 from symreg.play import every_play, run as play_in
 from symreg.runtime.progress import SILENT, Progress
 from symreg.reason import run_ending
-from symreg.result import ExpectedCost, Run, Solution
-
-ENGINES = ("auto", "symbolic", "search", "explicit")
-
+from symreg.result import Run, Solution
 
 def make_engine(spec: Spec, engine: str = "auto", backend: str = "cudd",
                 progress: Progress = SILENT, max_memory: Optional[int] = None,
-                reorder: bool = False) -> Engine:
-    """The engine for a spec. ``auto`` is the engine ``auto.pick`` picks: the symbolic one, or
-    the search engine, where hidden facts are few in a large map as a first try within a
-    budget. ``max_memory`` is in bytes (CUDD's limit for the symbolic engine, the process's
-    resident size for the search engine); ``backend`` and ``reorder`` concern BDDs only."""
-    if engine == "auto":
-        from symreg.pipeline.pick import pick
-        picked = pick(spec)
-        if picked.engine == "search":
-            from symreg.engines.search import SearchEngine
-            return SearchEngine(spec, backend=backend, progress=progress, max_memory=max_memory,
-                                budget=picked.budget)
-        engine = picked.engine
-    if engine == "explicit":
-        from symreg.engines.explicit import ExplicitEngine
-        return ExplicitEngine(spec)
-    if engine == "symbolic":
-        from symreg.engines.symbolic import SymbolicEngine
-        return SymbolicEngine(spec, backend=backend, progress=progress, max_memory=max_memory,
-                              reorder=reorder)
-    if engine == "search":
-        from symreg.engines.search import SearchEngine
-        return SearchEngine(spec, backend=backend, progress=progress, max_memory=max_memory)
-    raise SymregError(f"unknown engine {engine!r}; choose one of {', '.join(ENGINES)}")
+                reorder: bool = False) -> Solver:
+    """The solver of a spec with the engine ``engine`` names (``pick.ENGINES``): ``auto``
+    is the engine ``pick`` picks, the symbolic one or the search. ``max_memory`` is in bytes
+    (CUDD's limit for the symbolic engine, the process's resident size for the search);
+    ``backend`` and ``reorder`` concern BDDs only."""
+    return Solver(spec, engine, EngineOptions(backend, reorder, max_memory, progress))
 
 
-def _engine(spec: Spec, engine, backend: str) -> Engine:
-    """An engine object as given, or made from its name."""
+def _engine(spec: Spec, engine, backend: str) -> Solver:
+    """A solver as given, or made from an engine's name."""
     return make_engine(spec, engine, backend) if isinstance(engine, str) else engine
 
 
 def solve(spec: Spec, method: str = "exact", engine="auto", backend: str = "cudd",
           tie_break: Optional[str] = None) -> Solution:
-    """``engine`` is one of ``ENGINES`` or an engine made by ``make_engine``; ``tie_break``
-    (``engine.TieBreak``) picks among the strategies attaining the method's value, by default
-    the least worst case (``engine.check_tie_break``)."""
-    method = check_method(method)
-    solution = _engine(spec, engine, backend).solve(method, check_tie_break(method, tie_break))
-    return _with_expected_cost(spec, solution)
-
-
-def _with_expected_cost(spec: Spec, solution: Solution) -> Solution:
-    """The solution with its strategy's expected cost where the world's doors have
-    probabilities (``expected.py``), within a share of the solve's time: every engine gets it
-    (the search's where its evaluation found the strategy's vertices)."""
-    if solution.expected is not None or solution.strategy is None \
-            or not expected.applies(spec.world):
-        return solution
-    if not solution.evaluation.winning:
-        return replace(solution, expected=ExpectedCost(
-            None, "the strategy does not guarantee the task"))
-    return replace(solution, expected=expected.expected_cost(
-        spec.world, spec.automaton, solution.strategy, expected.SHARE * solution.seconds))
+    """``engine`` is one of ``ENGINES`` or a solver made by ``make_engine``; ``tie_break``
+    (``vocabulary.TieBreak``) picks among the strategies attaining the method's value, by
+    default the least worst case (``pipeline.checks.check_tie_break``)."""
+    return _engine(spec, engine, backend).solve(method, tie_break)
 
 
 WITNESS = "witness"   # --env witness: the world where the strategy's regret is attained

@@ -82,6 +82,19 @@ class Fact:
 
 
 @dataclass(frozen=True)
+class Objective:
+    """What the task is owed: in every world, or only where possible (where some play can do
+    it, the robot stopping as soon as it knows none can). Strategies, their files and pages
+    carry it: a strategy solved for one objective means nothing under the other."""
+
+    where_possible: bool = False
+
+    @property
+    def name(self) -> str:
+        return "where possible" if self.where_possible else "everywhere"
+
+
+@dataclass(frozen=True)
 class World:
     name: str
     regions: tuple[Region, ...]
@@ -94,6 +107,10 @@ class World:
     where_possible: bool = False
     """The task is owed only in the environments where some play does it; elsewhere the
     robot stops once its knowledge proves the task impossible (docs/design.md)."""
+
+    @property
+    def objective(self) -> Objective:
+        return Objective(self.where_possible)
 
     def __post_init__(self) -> None:
         self.check_a3()

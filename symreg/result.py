@@ -70,6 +70,37 @@ class Evaluation:
 
 
 @dataclass(frozen=True)
+class Certificate:
+    """What an anytime solve proved (docs/design.md, "Anytime answers"): the returned
+    strategy's regret is at most ``upper`` (its exact evaluation where ``evaluated``, else a
+    proven bound), and the least regret at least ``lower``; ``stopped``: why the solve ended
+    before they met ("time limit", "gap", "test budget"), None where they meet."""
+
+    lower: int
+    upper: Optional[int]          # None: no strategy was found in time
+    stopped: Optional[str] = None
+    evaluated: bool = True
+
+    @property
+    def optimal(self) -> bool:
+        return self.upper == self.lower
+
+    @property
+    def gap(self) -> Optional[float]:
+        """(U - L) / U, 0 where U = 0 (then L = 0 too); None without a strategy."""
+        if self.upper is None:
+            return None
+        return 0.0 if self.upper == 0 else (self.upper - self.lower) / self.upper
+
+    def to_json(self) -> dict:
+        gap = self.gap
+        return {"optimal": self.optimal, "lower_bound": self.lower,
+                "gap": None if gap is None else round(gap, 4),
+                **({"stopped": self.stopped} if self.stopped else {}),
+                **({} if self.evaluated else {"regret_evaluated": False})}
+
+
+@dataclass(frozen=True)
 class ExpectedCost:
     """The strategy's expected cost over independent doors (``expected.py``), or None with
     the reason it was not computed; ``seconds`` the walk took."""
@@ -128,6 +159,7 @@ class Solution(Shown):
     seconds: float = 0.0
     stats: dict = field(default_factory=dict)
     expected: Optional[ExpectedCost] = None   # where the world gives door probabilities
+    certificate: Optional[Certificate] = None  # an anytime solve's (--time-limit, --gap)
 
     @property
     def regret(self) -> Optional[int]:
@@ -174,6 +206,8 @@ class Solution(Shown):
             if self.expected.reason:
                 out["expected_cost_reason"] = self.expected.reason
             out["expected_cost_seconds"] = round(self.expected.seconds, 4)
+        if self.certificate is not None:
+            out.update(self.certificate.to_json())
         out["seconds"] = round(self.seconds, 4)
         out.update(self.stats)
         return out

@@ -33,7 +33,9 @@ MAX_FILE_BYTES = 256 * 1024 * 1024
 
 
 def _model(world: World) -> dict:
-    """Everything a strategy depends on (not the world's name or its named environments)."""
+    """Everything a strategy depends on (not the world's name or its named environments): the
+    objective too, where the task is owed only where possible (a file solved for the task owed
+    everywhere keeps the digest it had before objectives were part of it)."""
     return {
         "regions": [[r.name, sorted(r.labels)] for r in world.regions],
         "start": world.start,
@@ -41,6 +43,7 @@ def _model(world: World) -> dict:
         "doors": [[d.name, sorted(d.seen_at)] for d in world.doors],
         "patterns": [[p.region, [sorted(o) for o in p.options]] for p in world.patterns],
         "task": world.task,
+        **({"objective": world.objective.name} if world.where_possible else {}),
     }
 
 
@@ -61,6 +64,7 @@ def model_parts(world: World) -> dict[str, str]:
 
 PART_NAMES = {"regions": "regions", "start": "start region", "edges": "edges", "doors": "doors",
               "patterns": "successor patterns", "task": "task"}
+EVERYWHERE = "everywhere"   # the objective a file without one was solved for
 
 
 def content_digest(doc: dict) -> str:
@@ -129,9 +133,11 @@ def dumps(solution, engine) -> str:
         "format": FORMAT, "version": VERSION,
         "world": world.name, "model_hash": model_hash(world), "model_parts": model_parts(world),
         "method": solution.method,
+        **({"objective": world.objective.name} if world.where_possible else {}),
         **({"tie_break": solution.tie_break} if solution.tie_break not in (None, "none") else {}),
-        "values": {k: solution.to_json().get(k) for k in
-                   ("regret", "worst_case_cost", "best_case_cost", "claimed_regret")},
+        "values": {**{k: solution.to_json().get(k) for k in
+                      ("regret", "worst_case_cost", "best_case_cost", "claimed_regret")},
+                   **(solution.certificate.to_json() if solution.certificate else {})},
         "layout": enc.layout.to_json(),
         "regions": [[r.name, sorted(r.labels)] for r in world.regions],
         "start": world.start,
@@ -183,6 +189,11 @@ class StrategyFile:
                                     "not list")
         return bdd, roots
 
+    @property
+    def objective(self) -> str:
+        """What the task was owed when the strategy was solved (``model.Objective.name``)."""
+        return self.doc.get("objective", EVERYWHERE)
+
     def check_world(self, world: World) -> None:
         if self.doc["model_hash"] == model_hash(world):
             return
@@ -193,6 +204,12 @@ class StrategyFile:
         now = model_parts(world)
         changed = [PART_NAMES[part] for part in PART_NAMES
                    if self.doc["model_parts"].get(part) != now[part]]
+        if not changed and self.objective != world.objective.name:
+            give = ("give --where-possible" if self.objective != EVERYWHERE
+                    else "leave out --where-possible")
+            raise StrategyFileError(
+                f"{self.path} was solved with the task owed {self.objective}, but the spec owes "
+                f"it {world.objective.name}; {give} to run it, or solve again")
         raise StrategyFileError(f"the world {made_for!r} changed since {self.path} was made "
                                 f"(its {_and(changed)} differ); solve it again")
 
@@ -244,6 +261,12 @@ def read(path: str | Path) -> StrategyFile:
 
 
 def _inconsistency(doc: dict) -> Optional[str]:
+    if doc.get("objective", EVERYWHERE) not in (EVERYWHERE, "where possible"):
+        return f"its objective {doc['objective']!r} is neither {EVERYWHERE!r} nor 'where possible'"
+    return _cross_references(doc)
+
+
+def _cross_references(doc: dict) -> Optional[str]:
     """What in a strategy file's content does not fit together, or None."""
     def names(x) -> bool:
         return isinstance(x, list) and all(isinstance(n, str) for n in x)

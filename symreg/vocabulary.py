@@ -17,6 +17,8 @@ TIED_METHODS: tuple[Method, ...] = ("exact", "worst-case")
 """The methods with a value function V whose attaining moves the tie-break ranges over
 (docs/design.md, "Tie-break"); ``paper`` breaks ties by its own eq. (14) rule and
 ``optimistic`` replans a fixed-world shortest path at every knowledge, not a game value."""
+DEFAULT_TIE_BREAK: dict[Method, TieBreak] = {"exact": "worst-case", "worst-case": "worst-case"}
+"""The tie-break a method with a value function uses unless told (the least worst case)."""
 Vertex = tuple  # (region name, task stage, Knowledge)
 
 

@@ -15,6 +15,7 @@ import pytest
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
+from symreg.engines.base import EngineOptions
 from symreg.engines.explicit import ExplicitEngine
 from symreg.engines.explicit.evaluate import evaluate
 from symreg.language.parser import load, parse
@@ -51,7 +52,7 @@ def reached(engine: ExplicitEngine, choose) -> set:
 
 def check_agree(spec) -> None:
     explicit = ExplicitEngine(spec)
-    symbolic = {b: SymbolicEngine(spec, backend=b) for b in BACKENDS}
+    symbolic = {b: SymbolicEngine(spec, EngineOptions(backend=b)) for b in BACKENDS}
     for method in METHODS:
         ref = explicit.solve(method)
         for backend, engine in symbolic.items():

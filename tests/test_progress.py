@@ -8,6 +8,7 @@ from pathlib import Path
 
 from hypothesis import given, settings
 
+from symreg.engines.base import EngineOptions
 from symreg.language.parser import load, parse
 from symreg.language.printer import to_srg
 from symreg.runtime.progress import Progress
@@ -43,7 +44,7 @@ class Recorder(Progress):
 
 def recorded(spec, methods=("exact", "paper"), engine=SymbolicEngine) -> list[dict]:
     progress = Recorder()
-    engine = engine(spec, progress=progress)
+    engine = engine(spec, EngineOptions(progress=progress))
     for method in methods:
         engine.solve(method)
     return progress.phases
@@ -143,7 +144,7 @@ def test_the_search_reports_its_tests_and_bracket():
     progress = Seen()
     old, game.CHECK_EVERY = game.CHECK_EVERY, 1
     try:
-        solution = SearchEngine(spec, progress=progress).solve("exact", "none")
+        solution = SearchEngine(spec, EngineOptions(progress=progress)).solve("exact", "none")
     finally:
         game.CHECK_EVERY = old
     phase = next(p for p in progress.phases if p["name"].startswith("exact strategy"))

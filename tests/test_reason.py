@@ -11,6 +11,7 @@ import math
 from hypothesis import event, given, settings
 
 from bruteforce import BruteForce
+from symreg.engines.base import EngineOptions
 from symreg.engines.explicit import ExplicitEngine
 from symreg.language.parser import parse
 from symreg.language.printer import to_srg
@@ -52,8 +53,8 @@ def test_impossibility_against_bruteforce(world):
 @given(worlds(max_regions=4, max_doors=2, max_environments=0))
 def test_reason_identical_across_engines(world):
     spec = parse(to_srg(world), "<random>")
-    engines = [ExplicitEngine(spec), SymbolicEngine(spec, backend="cudd"),
-               SymbolicEngine(spec, backend="autoref"), SearchEngine(spec)]
+    engines = [ExplicitEngine(spec), SymbolicEngine(spec, EngineOptions(backend="cudd")),
+               SymbolicEngine(spec, EngineOptions(backend="autoref")), SearchEngine(spec)]
     winnable = {e.winnable for e in engines}
     assert len(winnable) == 1
     solutions = [e.solve(m) for e in engines for m in ("exact", "optimistic")]

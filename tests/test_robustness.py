@@ -14,6 +14,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from symreg.engines.base import EngineOptions
 from symreg.worlds.generate import city
 from symreg.language.printer import to_srg
 from worlds import shortcut_world
@@ -169,7 +170,7 @@ def test_every_bdd_failure_under_a_memory_limit_is_the_limit():
     spec = parse(to_srg(city(24, 100, seed=1)), "city")
     limit = 9 * 2**20
     with pytest.raises(ResourceLimit) as raised, bdd_limit(limit):
-        SymbolicEngine(spec, max_memory=limit).solve("exact")
+        SymbolicEngine(spec, EngineOptions(max_memory=limit)).solve("exact")
     assert str(raised.value) == ("the BDD package reached its memory limit of 9 MiB; raise "
                                  "--max-memory or try a smaller world")
 

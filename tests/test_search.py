@@ -27,6 +27,8 @@ from symreg.language.printer import to_srg
 from symreg.pipeline.pick import FIRST_TRY
 from symreg.engines.search import SearchEngine
 from symreg.api import make_engine
+from symreg.engines.base import EngineOptions
+from symreg.pipeline.solver import Solver
 from worlds import BINDING, shortcut_world, worlds
 
 
@@ -196,7 +198,7 @@ def test_binding_patterns_and_paper():
     assert got.engine == "search" and got.stats["b_method"] == "winning-paths"
     assert got.evaluation.regret == ExplicitEngine(pattern).solve("exact").evaluation.regret
     door = parse(BINDING["two_rooms"], "two_rooms")
-    paper = SearchEngine(door).solve("paper")
+    paper = make_engine(door, "search").solve("paper")
     assert "Algorithm 1" in paper.stats["fallback"]
     assert paper.claimed_regret == ExplicitEngine(door).solve("paper").claimed_regret
 
@@ -205,18 +207,18 @@ def test_auto_by_structure():
     """auto: the symbolic layers where a door is one-way, the search to the end where hidden
     facts are dense, a first try of it where they are sparse in a large map."""
     small = parse(to_srg(patterns(4, 3, 0)), "grid")
-    assert make_engine(small).name == "search" and make_engine(small).budget is None
+    assert make_engine(small).name == "search" and make_engine(small).picked.budget is None
     one_way = parse(BINDING["trap"], "trap")   # a one-way door: B is a search of its own
     assert make_engine(one_way).name == "symbolic"
     sparse = city(12, 2, 0)
-    assert make_engine(parse(to_srg(sparse), "city")).budget == FIRST_TRY
+    assert make_engine(parse(to_srg(sparse), "city")).picked.budget == FIRST_TRY
 
 
 @pytest.mark.parametrize("engine", ["explicit", "symbolic", "search"])
 def test_engines_and_strategies_implement_the_protocols(engine):
     spec = parse(BINDING["two_rooms"], "two_rooms")
     e = make_engine(spec, engine)
-    assert isinstance(e, Engine)
+    assert isinstance(e.engine, Engine)
     assert isinstance(e.solve("exact").strategy, Strategy)
 
 
@@ -302,7 +304,7 @@ def test_first_try_past_its_budget_hands_the_world_to_the_symbolic_engine():
     """auto on few doors in a large map: a budgeted first try, then the symbolic layers, with
     the same exact regret and a solution that says what happened."""
     spec = parse(BINDING["two_rooms"], "two_rooms")
-    tried = SearchEngine(spec, budget=0).solve("exact", "none")
+    tried = Solver(spec, "search", EngineOptions(budget=0)).solve("exact", "none")
     assert tried.engine == "symbolic" and "first try" in tried.stats["fallback"]
     assert tried.evaluation.regret == ExplicitEngine(spec).solve("exact").evaluation.regret
 

@@ -83,7 +83,7 @@ def attaining_strategies(arena, value, cap: int = 3000):
 
 
 def check_tie_breaks(spec) -> list[str]:
-    explicit, symbolic, search = ExplicitEngine(spec), SymbolicEngine(spec), SearchEngine(spec)
+    explicit, symbolic, search = (make_engine(spec, e) for e in ("explicit", "symbolic", "search"))
     events = []
     for method in TIED:
         solutions = {}
@@ -100,16 +100,16 @@ def check_tie_breaks(spec) -> list[str]:
                 continue
             assert ref.evaluation.winning   # a member of S*
             assert got.evaluation.witness == ref.evaluation.witness, (method, tie_break)
-            for v in reached(explicit, ref.strategy.choose):
+            for v in reached(explicit.engine, ref.strategy.choose):
                 assert got.strategy.choose(v) == ref.strategy.choose(v), (method, tie_break, v)
         if not explicit.winnable:
             return ["not winnable"]
         own = "regret" if method == "exact" else "worst_case_cost"
         assert len({getattr(s.evaluation, own) for s in solutions.values()}) == 1
         # the brute force over S*
-        value = value_function(explicit, method)
+        value = value_function(explicit.engine, method)
         try:
-            members = attaining_strategies(explicit.arena, value)
+            members = attaining_strategies(explicit.engine.arena, value)
         except TooMany:
             events.append("too many attaining strategies")
             continue
@@ -219,7 +219,8 @@ def test_warehouse_by_hand():
     spec = parse(WAREHOUSE, "warehouse.srg")
     expected = {"none": (4, 20, 9, "a1"), "worst-case": (4, 18, 11, "b1"),
                 "best-case": (4, 20, 9, "a1")}
-    for engine in (ExplicitEngine(spec), SymbolicEngine(spec), SymbolicEngine(spec, "autoref")):
+    for engine in (make_engine(spec, "explicit"), make_engine(spec, "symbolic"),
+                   make_engine(spec, "symbolic", "autoref")):
         for tie_break, (regret, worst, best, first) in expected.items():
             s = engine.solve("exact", tie_break)
             ev = s.evaluation
@@ -242,7 +243,7 @@ def test_search_engine_breaks_ties_or_says_why_not(monkeypatch):
     for text, engine in ((doors_only, "search"),
                          (doors_only.replace("a1 -> a2 cost 1", "a1 -> a2 cost 0"), "symbolic")):
         spec = parse(text, "doors.srg")
-        search, explicit = SearchEngine(spec), ExplicitEngine(spec)
+        search, explicit = make_engine(spec, "search"), make_engine(spec, "explicit")
         for tie_break in TIE_BREAKS:
             got, ref = search.solve("exact", tie_break), explicit.solve("exact", tie_break)
             assert got.tie_break == tie_break
@@ -321,7 +322,7 @@ def test_edited_tie_break_is_refused(tmp_path):
 
 def check_search_tie_break(spec, search, same_witness: bool) -> None:
     """The search's tie-broken strategy is the explicit engine's on every vertex it visits."""
-    explicit = ExplicitEngine(spec)
+    explicit = make_engine(spec, "explicit")
     for method in TIED:
         for tie_break in ("worst-case", "best-case"):
             ref, got = explicit.solve(method, tie_break), search.solve(method, tie_break)
@@ -331,7 +332,7 @@ def check_search_tie_break(spec, search, same_witness: bool) -> None:
                 continue
             if same_witness:
                 assert got.evaluation.witness == ref.evaluation.witness, (method, tie_break)
-            for v in reached(explicit, ref.strategy.choose):
+            for v in reached(explicit.engine, ref.strategy.choose):
                 assert got.strategy.choose(v) == ref.strategy.choose(v), (method, tie_break, v)
 
 
@@ -344,7 +345,7 @@ def test_search_tie_break_on_door_worlds_with_metric_costs(world):
     the same witness, and the tie-broken strategy moves as the explicit one does."""
     assume(all(e.cost > 0 for e in world.edges))
     spec = parse(to_srg(world), "doors.srg")
-    check_search_tie_break(spec, SearchEngine(spec), same_witness=True)
+    check_search_tie_break(spec, make_engine(spec, "search"), same_witness=True)
 
 
 @settings(max_examples=100)
@@ -356,6 +357,6 @@ def test_search_tie_break_on_pattern_worlds(world):
     not see otherwise; test_search checks that it is a play attaining the regret.)"""
     assume(all(e.cost > 0 for e in world.edges))
     spec = parse(to_srg(world), "patterns.srg")
-    search = SearchEngine(spec)
+    search = make_engine(spec, "search")
     assume(any(f.kind == "pattern" for f in world.facts))
     check_search_tie_break(spec, search, same_witness=False)

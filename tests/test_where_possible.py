@@ -14,6 +14,7 @@ from hypothesis import event, given, note, settings
 from hypothesis import strategies as st
 
 from bruteforce import BruteForce
+from symreg.engines.base import EngineOptions
 from symreg.engines.explicit import ExplicitEngine
 from symreg.language.parser import parse
 from symreg.language.printer import to_srg
@@ -23,7 +24,7 @@ from symreg.engines.symbolic import SymbolicEngine
 from worlds import CUT_OFF, shortcut_world, worlds
 
 ENGINES = {"explicit": ExplicitEngine, "symbolic": SymbolicEngine,
-           "autoref": lambda spec: SymbolicEngine(spec, backend="autoref"),
+           "autoref": lambda spec: SymbolicEngine(spec, EngineOptions(backend="autoref")),
            "search": SearchEngine}
 METHODS = ("exact", "worst-case", "optimistic")
 

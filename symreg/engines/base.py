@@ -1,24 +1,82 @@
-"""What every engine and every strategy offers: the one interface the rest of symreg uses.
+"""What every engine offers, and what it is given: the one interface the pipeline uses.
 
 Engines: ``explicit`` (the reference, plain dicts over the reachable arena), ``symbolic``
-(value layers on BDDs) and ``search`` (a bounded AND-OR search over knowledge states); ``auto``
-picks one of the last two per world (``auto.py``). A strategy is positional: it maps an
-agent vertex (x, q, K) -- region name, task stage, knowledge tuple -- to the next region, or to
-None (stop). Every strategy can be written as a BDD relation S(x, q, K, x') over an
-``Encoding``, which is what strategy files, exports and controllers need.
+(value layers on BDDs) and ``search`` (a bounded AND-OR search over knowledge states). An
+engine synthesizes and evaluates; it declares what it can do (``Capabilities``), and the
+pipeline (``symreg.pipeline``) picks, validates, certifies and builds the solution. A strategy
+is positional: it maps an agent vertex (x, q, K) -- region name, task stage, knowledge tuple --
+to the next region, or to None (stop). Every strategy can be written as a BDD relation
+S(x, q, K, x') over an ``Encoding``, which is what strategy files, exports and controllers need.
 """
 
 from __future__ import annotations
 
-import time
-from dataclasses import replace
-from typing import TYPE_CHECKING, Callable, Optional, Protocol, runtime_checkable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Literal, Optional, Protocol, runtime_checkable
 
-from symreg.vocabulary import METHODS, TIE_BREAKS, TIED_METHODS, Method, Strategy, TieBreak
+from symreg.runtime.progress import SILENT, Progress
+from symreg.vocabulary import METHODS, Method, Strategy, TieBreak
 
 if TYPE_CHECKING:
     from symreg.bdd.encoding import Encoding
     from symreg.result import Run, Solution
+
+
+@dataclass(frozen=True)
+class EngineOptions:
+    """What every engine is given beside the problem. ``max_memory`` is in bytes (CUDD's limit
+    for BDDs, the process's resident size for the search); ``backend`` and ``reorder`` concern
+    BDDs; ``budget``: the search's first try, in tests (None: none)."""
+
+    backend: str = "cudd"
+    reorder: bool = False
+    max_memory: Optional[int] = None
+    progress: Progress = SILENT
+    budget: Optional[int] = None
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Where an anytime solve may stop short of proving the least regret: ``seconds`` after it
+    began, once the proven gap (U - L) / U is at most ``gap``, or after ``tests`` tests of the
+    search (a budget that does not depend on the machine, for tests). None: no such limit."""
+
+    seconds: Optional[float] = None
+    gap: Optional[float] = None
+    tests: Optional[int] = None
+
+
+@dataclass(frozen=True)
+class Capabilities:
+    """What an engine can solve, so that the pipeline picks without building it: its methods,
+    where a task owed where possible may stand (``anywhere``, or ``reversible`` worlds only,
+    where every move can be undone), and whether its tie-break allows zero-cost passages."""
+
+    methods: tuple[Method, ...] = METHODS
+    where_possible: Literal["anywhere", "reversible"] = "anywhere"
+    zero_cost_tie_break: bool = True
+    anytime: bool = False       # it may stop early with a certified answer (``Limits``)
+
+    def refuses(self, world, method: str, tie_break: Optional[str]) -> Optional[str]:
+        """Why an engine of these capabilities cannot solve ``method`` on ``world`` under
+        ``tie_break`` (the reversibility a task where possible needs aside: the pipeline
+        asks it), or None."""
+        if method not in self.methods:
+            return "Algorithm 1 iterates over every value layer"
+        if not self.zero_cost_tie_break and tie_break not in (None, "none") \
+                and any(e.cost == 0 for e in world.edges):
+            return "the tie-break's recursion needs every edge cost positive (zero-cost edges)"
+        return None
+
+
+class Delegated(Exception):
+    """An engine found, while solving, that another should solve the world instead (a first
+    try past its budget, a strategy too large to value); ``reason`` goes to the solution's
+    ``fallback``, and ``searched``: whether the engine's own work counts in the seconds."""
+
+    def __init__(self, reason: str, searched: bool = False):
+        super().__init__(reason)
+        self.reason, self.searched, self.seconds = reason, searched, 0.0
 
 
 @runtime_checkable
@@ -27,14 +85,22 @@ class Engine(Protocol):
     ``search.SearchEngine``."""
 
     name: str
+    capabilities: Capabilities
 
     @property
     def winnable(self) -> bool:
         """Whether some strategy guarantees the task in every world."""
 
-    def solve(self, method: Method, tie_break: Optional[TieBreak] = None) -> "Solution":
-        """A strategy of ``method`` and its exact evaluation (no strategy when not winnable);
-        ``tie_break`` as ``check_tie_break`` reads it."""
+    def solve(self, method: Method, tie_break: Optional[TieBreak] = None,
+              limits: Optional[Limits] = None) -> "Solution":
+        """A strategy of ``method`` and its exact evaluation (no strategy when not winnable),
+        under ``tie_break`` (None: the method's default, ``vocabulary.DEFAULT_TIE_BREAK``);
+        the pipeline checked both. An engine with ``capabilities.anytime`` may stop at
+        ``limits`` with a ``Certificate``; the others ignore them."""
+
+    def alternative(self, solution: "Solution") -> Optional["Solution"]:
+        """The worst-case method's solution under the worst-case tie-break, which the pipeline
+        weighs against ``solution`` (``pipeline.certify``); None where it costs too much."""
 
     def run(self, strategy: Strategy, actual: tuple[int, ...], name: str = "") -> "Run":
         """``strategy`` played in the world whose fact values are ``actual``."""
@@ -44,61 +110,6 @@ class Engine(Protocol):
 
     def unwinnable_reason(self) -> str:
         """Why no strategy guarantees the task (only asked when not ``winnable``)."""
-
-
-def check_method(method: str, world=None) -> Method:
-    """``method`` itself, refused when unknown or when ``world``'s task cannot have it."""
-    from symreg.errors import SymregError
-    if method not in METHODS:
-        raise SymregError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
-    if method == "paper" and world is not None and world.where_possible:
-        raise SymregError("the paper's Algorithm 1 has no way to stop where the task is "
-                          "impossible, so it cannot solve a task where possible; use exact, "
-                          "worst-case or optimistic")
-    return method  # type: ignore[return-value]
-
-
-def check_tie_break(method: str, tie_break: Optional[str]) -> Optional[TieBreak]:
-    """The tie-break ``method`` uses: ``tie_break``, by default (None) "worst-case" for the
-    methods with a value function (``TIED_METHODS``) and None (not applicable) for the
-    others, which refuse one given explicitly (except "none")."""
-    from symreg.errors import SymregError
-    if tie_break is not None and tie_break not in TIE_BREAKS:
-        raise SymregError(f"unknown tie-break {tie_break!r}; choose one of "
-                          f"{', '.join(TIE_BREAKS)}")
-    if method in TIED_METHODS:
-        return tie_break or "worst-case"
-    if tie_break not in (None, "none"):
-        rule = ("its own eq. (14) rule" if method == "paper"
-                else "its fixed-world plan's canonical rule")
-        raise SymregError(f"--tie-break {tie_break} applies to the methods "
-                          f"{' and '.join(TIED_METHODS)}; {method} breaks ties by {rule}")
-    return None
-
-
-def least_worst_case(solution: "Solution", planner: Callable[[], Optional["Solution"]]
-                     ) -> "Solution":
-    """The exact method's solution under the worst-case tie-break, or the worst-case method's
-    (under the same tie-break) where that has the least regret too and a smaller worst case: no
-    strategy at all has a smaller worst case, and the tie-break only ranks the strategies that
-    attain the value at every vertex (docs/usage.md, "Tie-break"). Every engine asks
-    ``planner`` for the same canonical strategy, so they agree; it gives None where an engine
-    could not find it within its budget. Its seconds count in the solve's."""
-    if solution.method != "exact" or solution.tie_break != "worst-case" \
-            or solution.strategy is None or not solution.evaluation.winning:
-        return solution
-    start = time.perf_counter()
-    other = planner()
-    seconds = time.perf_counter() - start
-    stats = dict(solution.stats)
-    stats["phases"] = dict(stats.get("phases", {}), worst_case_method=round(seconds, 4))
-    own, ev = solution.evaluation, other and other.evaluation
-    if ev is None or not ev.winning or ev.regret != own.regret \
-            or ev.worst_case_cost >= own.worst_case_cost:
-        return replace(solution, seconds=solution.seconds + seconds, stats=stats)
-    stats["strategy_from"] = "worst-case"
-    return replace(solution, evaluation=ev, strategy=other.strategy, expected=other.expected,
-                   seconds=solution.seconds + seconds, stats=stats)
 
 
 def relation_by_play(strategy: Strategy, world, dfa, enc: "Encoding"):

@@ -17,10 +17,16 @@ def solution_lines(s: Solution) -> list[str]:
     head = f"world {s.world}, method {s.method} ({s.engine} engine)"
     if not s.winnable:
         return [f"{head}: no strategy guarantees the task: {s.reason}"]
-    ev = s.evaluation
-    lines = [f"{head}: regret {ev.regret}" if ev.winning else
+    c, ev = s.certificate, s.evaluation
+    if ev is None:      # an anytime solve that proved no strategy in time
+        return [f"{head}: {s.reason} (least regret at least {c.lower}, "
+                f"{_stopped(c.stopped)})", f"{s.seconds:.3f} s"]
+    lines = [f"{head}: {_regret(s)}" if ev.winning else
              f"{head}: the strategy does not guarantee the task: {ev.failure}"]
-    if ev.winning:
+    if ev.winning and ev.witness is None:   # a proven bound, not an evaluation
+        lines.append("the strategy's regret is proven at most this; its plays were too many to "
+                     "value in the time left")
+    elif ev.winning:
         lines.append(f"worst-case cost {ev.worst_case_cost}, best-case cost {ev.best_case_cost}"
                      + _ties(s))
         if s.expected is not None:
@@ -35,6 +41,22 @@ def solution_lines(s: Solution) -> list[str]:
         lines.append(describe_claim(s.claimed_regret))
     lines.append(f"{s.seconds:.3f} s")
     return lines
+
+
+def _regret(s: Solution) -> str:
+    """The regret, and with an anytime solve's certificate what is proven of it."""
+    c = s.certificate
+    if c is None:
+        return f"regret {s.evaluation.regret}"
+    if c.optimal:
+        return f"regret {c.upper} (the least regret, proven)"
+    return (f"regret at most {c.upper} (least regret at least {c.lower}: gap "
+            f"{100 * c.gap:.1f} %, {_stopped(c.stopped)})")
+
+
+def _stopped(reason: str | None) -> str:
+    return {"time limit": "stopped at the time limit", "gap": "stopped within the gap asked",
+            "test budget": "stopped at the test budget"}.get(reason, f"stopped: {reason}")
 
 
 def _expected(e) -> str:

@@ -9,8 +9,8 @@ from __future__ import annotations
 import time
 from typing import Optional
 
-from symreg.engines.base import check_method, check_tie_break, least_worst_case, relation_by_play
-from symreg.vocabulary import Method, TieBreak
+from symreg.engines.base import Capabilities, Limits, relation_by_play
+from symreg.vocabulary import DEFAULT_TIE_BREAK, Method, TieBreak
 from symreg.model import Spec
 from symreg.reason import unwinnable_reason
 from symreg.result import Run, Solution
@@ -37,6 +37,7 @@ class TableStrategy:
 
 class ExplicitEngine:
     name = "explicit"
+    capabilities = Capabilities()
 
     def __init__(self, spec: Spec):
         start = time.perf_counter()
@@ -49,8 +50,10 @@ class ExplicitEngine:
     def winnable(self) -> bool:
         return all(v in self.arena.winning for v in self.arena.initial)
 
-    def solve(self, method: Method, tie_break: Optional[TieBreak] = None) -> Solution:
-        tie_break = check_tie_break(check_method(method, self.world), tie_break)
+    def solve(self, method: Method, tie_break: Optional[TieBreak] = None,
+              limits: Optional[Limits] = None) -> Solution:
+        """(``limits`` aside: it solves to the end, ``capabilities.anytime`` is False.)"""
+        tie_break = DEFAULT_TIE_BREAK.get(method) if tie_break is None else tie_break
         start = time.perf_counter()
         stats = {"arena_vertices": len(self.arena.moves)}
         claimed = None
@@ -73,11 +76,12 @@ class ExplicitEngine:
         seconds = time.perf_counter() - start + self.build_seconds
         stats["phases"] = {"arena": round(self.build_seconds, 4),
                            "solve": round(seconds - self.build_seconds, 4)}
-        solution = Solution(world=self.world.name, method=method, engine=self.name,
-                            winnable=True, tie_break=tie_break, evaluation=evaluation,
-                            strategy=strategy, claimed_regret=claimed, seconds=seconds,
-                            stats=stats)
-        return least_worst_case(solution, lambda: self.solve("worst-case", "worst-case"))
+        return Solution(world=self.world.name, method=method, engine=self.name,
+                        winnable=True, tie_break=tie_break, evaluation=evaluation,
+                        strategy=strategy, claimed_regret=claimed, seconds=seconds, stats=stats)
+
+    def alternative(self, solution: Solution) -> Solution:
+        return self.solve("worst-case", "worst-case")
 
     def run(self, strategy, actual: tuple[int, ...], name: str = "") -> Run:
         return simulate(self.arena, strategy.choose, actual, name)

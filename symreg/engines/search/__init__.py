@@ -9,8 +9,10 @@ regret-to-go (``rows.py``, ``bounds.py``), null-window tests with memoised bound
 (``game.py``), and the strategy is evaluated exactly (``evaluate.py``, ``bounded.py``).
 Methods ``exact`` and ``worst-case`` are solved so, their ties broken among the attaining moves
 where that is affordable (``tiebreak.py``); ``optimistic`` is the free-space planner's plan per
-knowledge; ``paper`` (Algorithm 1 needs every value layer) goes to the symbolic engine, and
-the solution says so (``fallback``).
+knowledge. ``paper`` (Algorithm 1 needs every value layer), a task where possible where a move
+cannot be undone and a tie-break over zero-cost passages are not its to solve
+(``capabilities``): the pipeline gives them to the symbolic engine, as it does a world this
+engine hands back (``Delegated``) after a first try past its budget.
 """
 
 from __future__ import annotations
@@ -22,23 +24,20 @@ from dataclasses import dataclass
 from functools import lru_cache
 from typing import Callable, Optional
 
-from symreg.pipeline import expected
-from symreg.engines.base import check_method, check_tie_break, least_worst_case
-from symreg.errors import ResourceLimit
+from symreg.engines.base import Capabilities, Delegated, EngineOptions, Limits
 from symreg.engines.explicit.methods import optimistic_plan
+from symreg.engines.symbolic import SymbolicEngine
+from symreg.errors import ResourceLimit
 from symreg.model import Spec
+from symreg.pipeline import expected
 from symreg.play import run
-from symreg.runtime.progress import SILENT, Progress
 from symreg.reason import unwinnable_reason
-from symreg.result import Evaluation, ExpectedCost, Run, Solution
-from symreg.engines.symbolic import SymbolicStrategy
-from symreg.engines.symbolic.layers import extract, value_layers
-from symreg.vocabulary import Method, Strategy
+from symreg.result import Certificate, Evaluation, ExpectedCost, Run, Solution
+from symreg.vocabulary import DEFAULT_TIE_BREAK, METHODS, Method, Strategy
 from symreg.engines.search.arena import Key, build
 from symreg.engines.search.bounded import bounded_evaluation
 from symreg.engines.search.evaluate import Plays, visit
 from symreg.engines.search.game import Game, OverBudget
-from symreg.engines.search.product import reversible
 from symreg.engines.search.rows import INF
 from symreg.engines.search.strategy import SearchStrategy
 from symreg.engines.search.tiebreak import TieBreak
@@ -57,20 +56,14 @@ TIE_BREAK_ALLOWANCE = 20_000
 """Tests and vertices the tie-break may always spend, where half the search's is less
 (docs/bench/decisions.md, "The tie-break's allowance")."""
 
+INCUMBENT_SHARE, SEARCH_SHARE = 0.25, 0.8
+"""Where an anytime solve's seconds end for its first incumbent (the free-space plan, valued
+exactly) and for the search; the rest is for valuing the strategy the search proved."""
+
 PLANNER_ALLOWANCE = 2_000
 """Tests the worst-case method's strategy may always cost (its search and its tie-break), where
 a quarter of the exact search's is less (docs/bench/decisions.md, "The worst-case method's
 strategy, certified")."""
-
-
-class Delegated(Exception):
-    """The symbolic engine solves the world instead; ``reason`` goes to ``fallback``. The
-    solution's seconds are the whole solve's: the bounds' count in, and where ``searched`` (a
-    first try, or a strategy too large to value) the search's too."""
-
-    def __init__(self, reason: str, searched: bool = False):
-        super().__init__(reason)
-        self.reason, self.searched = reason, searched
 
 
 @dataclass
@@ -81,6 +74,16 @@ class Searched:
     tests: int
     thresholds: int
     vertices: int
+    upper: float = INF      # the proven upper bound at the roots when it ended
+    incumbent: Optional["Incumbent"] = None   # an anytime search's first strategy
+
+
+@dataclass
+class Incumbent:
+    """A strategy valued exactly before an anytime search, to narrow it from above."""
+    chosen: "Chosen"
+    plays: "Plays"
+    evaluation: Evaluation
 
 
 @dataclass
@@ -109,23 +112,22 @@ class Evaluated:
 
 class SearchEngine:
     name = "search"
+    capabilities = Capabilities(methods=tuple(m for m in METHODS if m != "paper"),
+                                where_possible="reversible", zero_cost_tie_break=False,
+                                anytime=True)
 
-    def __init__(self, spec: Spec, backend: str = "cudd", progress: Progress = SILENT,
-                 max_memory: Optional[int] = None, budget: Optional[int] = None):
-        """``budget``: a first try of at most that many tests and a vertex-by-vertex
-        evaluation, after which the symbolic engine solves the world instead (``auto.py``)."""
+    def __init__(self, spec: Spec, options: EngineOptions = EngineOptions(), *,
+                 symbolic: Optional[Callable[[], SymbolicEngine]] = None):
+        """``options.budget``: a first try of at most that many tests and a vertex-by-vertex
+        evaluation, after which the world is handed back (``Delegated``). ``symbolic``: the
+        pipeline's symbolic engine, built on first use, to value a strategy too large to value
+        vertex by vertex (without it, that world is handed back too)."""
         t0 = time.perf_counter()
-        self.budget = budget
+        self.budget, self.symbolic = options.budget, symbolic
         self.spec, self.world, self.dfa = spec, spec.world, spec.automaton
-        self.backend, self.progress, self.max_memory = backend, progress, max_memory
-        self._fallback = None
-        self.phases = {}
-        if self.world.where_possible and not reversible(self.world, self.dfa):
-            self.arena = None       # its bounds need every vertex winning (docs/design.md)
-            self._winnable = self._symbolic().winnable
-            return
-        with progress.phase("bounds"):
-            self.arena = arena = build(self.world, self.dfa, backend, max_memory)
+        self.progress, self.max_memory = options.progress, options.max_memory
+        with self.progress.phase("bounds"):
+            self.arena = arena = build(self.world, self.dfa, options.backend, self.max_memory)
             self.roots = arena.roots()
             region = arena.best.region
             if region is not None:
@@ -134,13 +136,6 @@ class SearchEngine:
                 self._winnable = self.world.where_possible or all(    # monotone winning
                     arena.dist.pessimistic(opened, s) < INF for s, _, opened in self.roots)
         self.phases = {"bounds": time.perf_counter() - t0}
-
-    def _symbolic(self):
-        if self._fallback is None:
-            from symreg.engines.symbolic import SymbolicEngine
-            self._fallback = SymbolicEngine(self.spec, backend=self.backend,
-                                            progress=self.progress, max_memory=self.max_memory)
-        return self._fallback
 
     def _check_memory(self) -> None:
         """--max-memory for pure Python: the peak resident size, read every thousand tests."""
@@ -157,27 +152,29 @@ class SearchEngine:
         return self._winnable
 
     # ----- methods ---------------------------------------------------------------------------
-    def solve(self, method: Method, tie_break: Optional[str] = None) -> Solution:
-        tie_break = check_tie_break(check_method(method, self.world), tie_break)
+    def solve(self, method: Method, tie_break: Optional[str] = None,
+              limits: Optional[Limits] = None) -> Solution:
+        """The search's solution; where it hands the world back (``Delegated``), the error
+        carries the seconds it spent (the bounds, and the search where ``searched``). With
+        ``limits``, the exact method may stop early (``_anytime``)."""
+        tie_break = DEFAULT_TIE_BREAK.get(method) if tie_break is None else tie_break
+        refused = self.capabilities.refuses(self.world, method, tie_break)
+        if refused:     # the pipeline does not ask; a caller that does is told
+            raise Delegated(refused)
         start = time.perf_counter()
         try:
-            solution = self._solve(method, tie_break, start)
+            return self._solve(method, tie_break, start,
+                               limits=limits if method == "exact" else None)
         except Delegated as delegated:
-            tried = sum(self.phases.values()) + (time.perf_counter() - start
-                                                 if delegated.searched else 0.0)
-            solution = self._symbolic().solve(method, tie_break)
-            solution.stats["fallback"] = f"symbolic engine: {delegated.reason}"
-            if tried:
-                solution.seconds += tried
-                solution.stats.setdefault("phases", {})["search_first_try"] = round(tried, 4)
-            return solution
-        return least_worst_case(solution, lambda: self._worst_case_method(solution))
+            delegated.seconds = sum(self.phases.values()) + (
+                time.perf_counter() - start if delegated.searched else 0.0)
+            raise
 
-    def _worst_case_method(self, solution: Solution) -> Optional[Solution]:
+    def alternative(self, solution: Solution) -> Optional[Solution]:
         """The worst-case method's solution under the worst-case tie-break, within a quarter
         of the exact search's tests (or ``PLANNER_ALLOWANCE``): past it, where its ties stay
         unbroken, or where its value is not below ``solution``'s worst case (its tie-break and
-        evaluation are then not worth it), None (``engine.least_worst_case``)."""
+        evaluation are then not worth it), None (``pipeline.certify``)."""
         budget, self.budget = self.budget, max(PLANNER_ALLOWANCE, solution.stats["tests"] // 4)
         try:
             planner = self._solve("worst-case", "worst-case", time.perf_counter(),
@@ -189,17 +186,9 @@ class SearchEngine:
         return planner if planner is not None and planner.tie_break == "worst-case" else None
 
     def _solve(self, method: Method, tie_break: Optional[str], start: float,
-               below: float = INF) -> Optional[Solution]:
-        """The search's solution, or Delegated where the symbolic engine is to solve it; None
+               below: float = INF, limits: Optional[Limits] = None) -> Optional[Solution]:
+        """The search's solution, or Delegated where another engine is to solve it; None
         where the method's value is not ``below`` (the rest is not worth it)."""
-        if self.arena is None:
-            raise Delegated("a task where possible in a world where a move may not be undone "
-                            "is solved by the symbolic layers")
-        if method == "paper":
-            raise Delegated("Algorithm 1 iterates over every value layer")
-        if tie_break not in (None, "none") and any(e.cost == 0 for e in self.world.edges):
-            raise Delegated("the tie-break's recursion needs every edge cost positive "
-                            "(zero-cost edges)")
         if not self._winnable:
             return Solution(world=self.world.name, method=method, engine=self.name,
                             tie_break=tie_break, winnable=False, reason=self.unwinnable_reason(),
@@ -207,9 +196,11 @@ class SearchEngine:
         limit = sys.getrecursionlimit()
         sys.setrecursionlimit(max(limit, 200_000))
         try:
-            searched = None if method == "optimistic" else self._search(method)
+            searched = None if method == "optimistic" else self._search(method, limits, start)
             if searched is not None and searched.value >= below:
                 return None
+            if searched is not None and searched.value < searched.upper:
+                return self._anytime(searched, start, limits)   # stopped before they met
             t0 = time.perf_counter()
             chosen = self._choose(searched, tie_break)
             t1 = time.perf_counter()
@@ -240,8 +231,10 @@ class SearchEngine:
                         seconds=sum(phases.values()),
                         stats=self._stats(searched, chosen, evaluated.way, phases))
 
-    def _search(self, method: Method) -> Searched:
-        """The regret game (exact) or the cost game (worst-case) solved from the start."""
+    def _search(self, method: Method, limits: Optional[Limits] = None,
+                start: float = 0.0) -> Searched:
+        """The regret game (exact) or the cost game (worst-case) solved from the start, or
+        within ``limits`` (its seconds counted from before the bounds were built)."""
         progress = self.progress
 
         def checkpoint() -> None:   # every thousand tests: the memory limit, the test count
@@ -249,13 +242,86 @@ class SearchEngine:
             progress.tests(game.tests)
         game = Game(self.arena, "regret" if method == "exact" else "cost", checkpoint,
                     self.budget)
+        gap, incumbent, above = None, None, INF
+        if limits is not None:
+            gap, game.test_limit = limits.gap, limits.tests
+            incumbent = self._incumbent(self._end(limits, start, INCUMBENT_SHARE))
+            above = incumbent.evaluation.regret if incumbent else INF
+            end = self._end(limits, start, SEARCH_SHARE)
+            if end is not None:
+                game.stop = lambda: "time limit" if time.perf_counter() > end else None
         thresholds = []
+
+        def narrowed(lo: Optional[float] = None, hi: Optional[float] = None) -> None:
+            if lo is not None:
+                thresholds.append(lo)
+            progress.narrow(lo, hi)
         bounds = [game.bounds(v) for v in self.roots]   # the value lies between them
         with progress.phase(f"{method} strategy: tests between the bounds", unit="tests",
                             bracket=(max(lo for lo, _ in bounds), max(hi for _, hi in bounds))):
-            value = game.value(self.roots, progress=lambda b: (
-                thresholds.append(b), progress.narrow(lo=b)))
-        return Searched(game, value, game.tests, len(thresholds) + 1, len(game.lo))
+            value = game.value(self.roots, progress=narrowed, gap=gap, above=above)
+        upper = value if limits is None else game.root_upper(self.roots)
+        return Searched(game, value, game.tests, len(thresholds) + 1, len(game.lo), upper,
+                        incumbent)
+
+    def _end(self, limits: Limits, start: float, share: float) -> Optional[float]:
+        """When ``share`` of an anytime solve's seconds (counted from before the bounds were
+        built) is over, or None without a time limit."""
+        if limits.seconds is None:
+            return None
+        return start - sum(self.phases.values()) + share * limits.seconds
+
+    def _incumbent(self, deadline: Optional[float]) -> Optional[Incumbent]:
+        """The free-space plan (the optimistic traveller), valued exactly by ``deadline``, or
+        None where it does not guarantee the task or its vertices are too many by then."""
+        chosen = Chosen(self._free_space_plan(), None)
+        plays = visit(self.arena, chosen.choose, self.roots,
+                      EVALUATION_BUDGET // self.arena.graph.states, deadline)
+        evaluation = plays.evaluation(deadline) if isinstance(plays, Plays) else None
+        if evaluation is None:
+            return None
+        return Incumbent(chosen, plays, evaluation)
+
+    def _anytime(self, searched: Searched, start: float, limits: Limits) -> Solution:
+        """The answer of a search stopped before its bounds met: the better of the strategy its
+        proofs make (``Game.choose``, its regret at most the roots' proven bound, valued exactly
+        where there is time) and the incumbent (valued before the search), and what is proven
+        of it (``Certificate``)."""
+        game, lower, incumbent = searched.game, searched.value, searched.incumbent
+        t0 = time.perf_counter()
+        chosen, evaluation, plays, way = None, None, None, "bound"
+        if incumbent is not None and incumbent.evaluation.regret <= searched.upper:
+            chosen, plays, evaluation = incumbent.chosen, incumbent.plays, incumbent.evaluation
+            way = "search"
+        elif searched.upper < INF:
+            chosen = Chosen(game.choose, game.move)
+            deadline = self._end(limits, start, 1.0)
+            with self.progress.phase("exact evaluation"):
+                plays = visit(self.arena, chosen.choose, self.roots,
+                              EVALUATION_BUDGET // self.arena.graph.states, deadline)
+                if isinstance(plays, Plays):
+                    evaluation = plays.evaluation(deadline)
+            if evaluation is None:
+                evaluation, plays = Evaluation(True, int(searched.upper), None, None, None), None
+            else:
+                way = "search"
+        t1 = time.perf_counter()
+        phases = dict(self.phases, synthesis=t0 - start, evaluation=t1 - t0)
+        stats = self._stats(searched, chosen, way, phases)
+        if evaluation is None:
+            return Solution(world=self.world.name, method="exact", engine=self.name,
+                            winnable=True, tie_break="none", seconds=sum(phases.values()),
+                            reason="no strategy was proven within the limits", stats=stats,
+                            certificate=Certificate(int(lower), None, game.stopped))
+        if not lower <= evaluation.regret <= searched.upper:
+            raise AssertionError(f"the stopped search's bounds [{lower}, {searched.upper}] "
+                                 f"but its strategy's regret {evaluation.regret}")
+        certificate = Certificate(int(lower), evaluation.regret, game.stopped, way != "bound")
+        return Solution(world=self.world.name, method="exact", engine=self.name, winnable=True,
+                        tie_break="none", evaluation=evaluation,
+                        strategy=SearchStrategy(self.arena, chosen.choose, chosen.table),
+                        expected=self._expected(plays), seconds=sum(phases.values()),
+                        stats=stats, certificate=certificate)
 
     def _choose(self, searched: Optional[Searched], tie_break: Optional[str]) -> Chosen:
         """The free-space plan (no search), the search's own strategy, or the tie-broken one."""
@@ -338,11 +404,15 @@ class SearchEngine:
             evaluation = bounded_evaluation(game, self.roots, searched.value, budget)
             if evaluation is not None:
                 return Evaluated(strategy, evaluation, "bounded")
-        if not self.arena.atoms.monotone:   # the symbolic sure-edge plan lacks passages ours has
+        if not self.arena.atoms.monotone or self.symbolic is None:
+            # (the symbolic sure-edge plan lacks passages ours has)
             raise Delegated("the strategy visits too many knowledge states to evaluate them "
                             "one by one", searched=True)
-        symbolic = self._as_bdd(game)
-        return Evaluated(symbolic, self._symbolic().evaluate(symbolic), "symbolic")
+        sym = self.symbolic()
+        nq, atoms = self.arena.graph.nq, self.arena.atoms
+        strategy = sym.table_strategy((*divmod(key[0], nq), atoms.knowledge(*key[1:]), t)
+                                      for key, t in sorted(game.move.items()))
+        return Evaluated(strategy, sym.evaluate(strategy), "symbolic")
 
     def _expected(self, plays: Optional[Plays]) -> Optional[ExpectedCost]:
         """The expected cost on the vertices the evaluation found, where the world has one and
@@ -373,20 +443,6 @@ class SearchEngine:
             return -1 if target is None else world.region_index[target]
         return choose
 
-    def _as_bdd(self, game: Game) -> SymbolicStrategy:
-        """The search's strategy over the symbolic encoding: its proving moves, and elsewhere
-        the canonical sure-edge plan (any shortest sure-edge plan keeps the bounds U)."""
-        sym = self._symbolic()
-        enc, bdd, nq = sym.enc, sym.bdd, self.arena.graph.nq
-        with bdd.guard():
-            table = bdd.false
-            for key, t in sorted(game.move.items()):
-                x, q = divmod(key[0], nq)
-                table |= bdd.cube(enc.layout.move(x, q, self.arena.atoms.knowledge(*key[1:]), t))
-            sure = value_layers(sym.arena, lambda c: enc.accepting, [0], reveal="none")
-            plan = extract(sym.arena, sure, reveal="none")
-            return SymbolicStrategy(enc, table | (plan & ~bdd.exist(list(enc.layout.xp), table)))
-
     def _stats(self, searched: Optional[Searched] = None, chosen: Optional[Chosen] = None,
                way: Optional[str] = None, phases: Optional[dict] = None) -> dict:
         """The solution's statistics (docs/usage.md), built once from the results."""
@@ -407,14 +463,10 @@ class SearchEngine:
 
     # ----- execution in one world ---------------------------------------------------------
     def run(self, strategy, actual: tuple[int, ...], name: str = "") -> Run:
-        if self.arena is None:
-            return self._symbolic().run(strategy, actual, name)
         return run(self.world, self.dfa, strategy.choose, actual, name,
                    self.best_response_cost(actual))
 
     def best_response_cost(self, actual: tuple[int, ...]) -> Optional[int]:
-        if self.arena is None:
-            return self._symbolic().best_response_cost(actual)
         if not self._winnable:
             return None
         known, opened = self.arena.atoms.masks(actual)

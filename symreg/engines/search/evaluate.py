@@ -9,12 +9,15 @@ with to a world where B stays (``BestResponse.completion``: for doors T_opt, Fac
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from typing import Callable, Optional
 
 from symreg.reason import ending
 from symreg.result import Evaluation, Witness
 from symreg.engines.search.arena import Arena, Key
+
+CHECK_EVERY = 1 << 10   # vertices between looks at a deadline
 
 
 @dataclass
@@ -68,10 +71,14 @@ class Plays:
             value[v] = w + sum(weight(v[1], u) * value[u] for u in outs)
         return sum(weight(0, u) * value[u] for u in self.roots)
 
-    def evaluation(self) -> Evaluation:
+    def evaluation(self, deadline: Optional[float] = None) -> Optional[Evaluation]:
+        """The strategy's exact evaluation; None once ``deadline`` (``time.perf_counter``)
+        has passed, as an anytime solve may need (each vertex's B is most of the time)."""
         best, step, roots = self.arena.best, self.step, self.roots
         value: dict[Key, tuple] = {}      # key -> (regret, worst, best, next key or None, cost)
-        for v in self.order:
+        for i, v in enumerate(self.order):
+            if deadline is not None and i % CHECK_EVERY == 0 and time.perf_counter() > deadline:
+                return None
             if step[v] is None:         # accepting, or a hopeless stop (B is 0 there)
                 closed = v[1] & ~v[2]
                 value[v] = (0 if best.hopeless(closed) else -best.cost(closed), 0, 0, None, 0)
@@ -94,10 +101,11 @@ def evaluate(arena: Arena, choose: Callable[[Key], int], roots: list[Key],
 
 
 def visit(arena: Arena, choose: Callable[[Key], int], roots: list[Key],
-          budget: int) -> Plays | Evaluation | None:
+          budget: int, deadline: Optional[float] = None) -> Plays | Evaluation | None:
     """The strategy's vertices, or the Evaluation of where it fails, or None past ``budget``
-    vertices. They are found before they are valued, so that a strategy past the budget, or
-    one that is never valued, costs no B(K), which is most of the time of valuing them."""
+    vertices or ``deadline``. They are found before they are valued, so that a strategy past
+    the budget, or one that is never valued, costs no B(K), which is most of the time of
+    valuing them."""
     world, g, hopeless = arena.world, arena.graph, arena.best.hopeless
     nq = g.nq
     step: dict[Key, Optional[tuple]] = {}
@@ -129,7 +137,8 @@ def visit(arena: Arena, choose: Callable[[Key], int], roots: list[Key],
                     if u in step and u not in finished:     # on the way here
                         return _failure(arena, u, looped=True)
                 step[v] = (cost, outs)
-                if len(step) > budget:
+                if len(step) > budget or deadline is not None and len(step) % CHECK_EVERY == 0 \
+                        and time.perf_counter() > deadline:
                     return None
                 stack.extend(u for u in outs if u not in finished)
     return Plays(arena, roots, step, order)

@@ -25,12 +25,27 @@ from symreg.engines.search.rows import INF
 
 Payoff = Literal["regret", "cost"]
 CHECK_EVERY = 1 << 10   # tests between checkpoints (memory limit, progress)
+STOP_EVERY = 1 << 6     # tests between looks at an anytime search's clock
 WALK = 32
 """Thresholds walked up one proven step at a time before the walk gallops and bisects."""
 
 
 class OverBudget(Exception):
     """A bounded piece of work (tests, or an evaluation's vertices) ran past its budget."""
+
+
+class Stopped(Exception):
+    """An anytime search stopped inside a test: ``reason`` (the time limit, the test budget).
+    Nothing a stopped test was proving is memoised, so every bound kept is proven."""
+
+    def __init__(self, reason: str):
+        super().__init__(reason)
+        self.reason = reason
+
+
+ANYTIME_WALK = 4
+"""Thresholds walked up from below in an anytime search before it gallops and bisects: a
+proven upper bound (an incumbent) early narrows the gap from both sides."""
 
 
 class Game:
@@ -47,6 +62,9 @@ class Game:
         self.probe = not self.cost_game and not arena.best.binding
         self.checkpoint, self.budget = checkpoint, budget
         self.tests = 0
+        self.stop: Optional[Callable[[], Optional[str]]] = None   # anytime: why to stop now
+        self.test_limit: Optional[int] = None                      # anytime: tests at most
+        self.stopped: Optional[str] = None                          # why the walk stopped
 
     # ----- the bounds --------------------------------------------------------------------
     def bounds(self, key: Key) -> tuple[float, float]:
@@ -208,29 +226,60 @@ class Game:
         return extra
 
     # ----- the search --------------------------------------------------------------------
-    def value(self, roots: list[Key], progress=None) -> float:
+    def value(self, roots: list[Key], progress=None, gap: Optional[float] = None,
+              above: float = INF) -> float:
         """max over ``roots`` of V, with every root's proving moves remembered. The threshold
         walks up from the lower bound while its steps are few; a long walk (the regret far
         above L, as where no passage is sure) gallops, then bisects between the proven bounds
-        (docs/bench/decisions.md, "Thresholds that gallop")."""
-        lo, hi = max(self.lower(v) for v in roots), INF
-        walked, gap = 0, 1
+        (docs/bench/decisions.md, "Thresholds that gallop"). An anytime search (``stop``,
+        ``test_limit`` or ``gap`` set) walks fewer steps, bisects below ``above`` (the regret of
+        a strategy valued before), and may end early with the proven lower bound, ``stopped``
+        saying why (``root_upper`` is then what the remembered moves prove)."""
+        anytime = self.stop is not None or self.test_limit is not None or gap is not None
+        lo, hi = max(self.lower(v) for v in roots), above
+        walked, step, walk = 0, 1, ANYTIME_WALK if anytime else WALK
         while lo < hi:
-            if walked < WALK:
+            if anytime and self._close_enough(roots, lo, min(hi, self.root_upper(roots)), gap):
+                break
+            if walked < walk:
                 b = lo
             elif hi == INF:
-                b, gap = lo + gap, 2 * gap
+                b, step = lo + step, 2 * step
             else:
                 b = (lo + hi) // 2
-            failed = self._test_roots(roots, b)
+            try:
+                failed = self._test_roots(roots, b)
+            except Stopped as stopped:
+                self.stopped = stopped.reason
+                break
             if failed is None:              # every root within b: its proof is remembered
                 hi = max(self.hi[v] for v in roots)
+                if progress:
+                    progress(hi=hi)
             else:
                 lo = failed
                 if progress:
-                    progress(lo)
+                    progress(lo=lo)
             walked += 1
         return lo
+
+    def _close_enough(self, roots: list[Key], lo: float, upper: float,
+                      gap: Optional[float]) -> bool:
+        """Whether an anytime search may stop at ``lo``: its time is up, or the best proven
+        regret U is within ``gap`` of it, (U - lo) / U <= gap."""
+        reason = self.stop() if self.stop is not None else None
+        if reason:
+            self.stopped = reason
+            return True
+        if gap is not None and upper < INF and upper - lo <= gap * upper:
+            self.stopped = "gap"
+            return True
+        return False
+
+    def root_upper(self, roots: list[Key]) -> float:
+        """The proven upper bound at the roots: the regret of ``choose``'s strategy is at
+        most this (every remembered move was proven, and bounds only fall)."""
+        return max(self.upper(v) for v in roots)
 
     def _test_roots(self, roots: list[Key], b: float) -> Optional[float]:
         """None if V <= b at every root, else the proven lower bound r > b of one that fails."""
@@ -264,8 +313,14 @@ class Game:
         if outer is not None and outer <= b:    # back on a zero-cost cycle
             return b + 1, False
         self.tests += 1
+        if self.test_limit is not None and self.tests > self.test_limit:
+            raise Stopped("test budget")
         if self.tests % CHECK_EVERY == 0:
             self.checkpoint()
+        if self.stop is not None and self.tests % STOP_EVERY == 0:
+            reason = self.stop()
+            if reason:
+                raise Stopped(reason)
         if self.budget is not None and self.tests > self.budget:
             raise OverBudget
         self.path[key] = b

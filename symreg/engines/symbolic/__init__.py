@@ -7,11 +7,10 @@ import time
 from functools import cached_property
 from typing import Optional
 
-from symreg.engines.base import check_method, check_tie_break, least_worst_case, relation_by_play
-from symreg.vocabulary import Method, TieBreak
+from symreg.engines.base import Capabilities, Limits, EngineOptions, relation_by_play
+from symreg.vocabulary import DEFAULT_TIE_BREAK, Method, TieBreak
 from symreg.model import Spec
 from symreg.play import run
-from symreg.runtime.progress import SILENT, Progress
 from symreg.reason import lost_at_once, unwinnable_reason
 from symreg.result import Evaluation, Run, Solution
 from symreg.engines.symbolic.arena import SymbolicArena
@@ -49,18 +48,19 @@ SYNTHESIS = {"exact": "regret layers", "worst-case": "cost layers",
 
 class SymbolicEngine:
     name = "symbolic"
+    capabilities = Capabilities()
 
-    def __init__(self, spec: Spec, backend: str = "cudd", progress: Progress = SILENT,
-                 max_memory: Optional[int] = None, reorder: bool = False,
+    def __init__(self, spec: Spec, options: EngineOptions = EngineOptions(), *,
                  envelope: bool = True):
         """``envelope``: restrict the regret and cost layers to the vertices an optimal
         strategy may visit (``symbolic.envelope``) where the bounds hold; off, they span the
         whole arena (the tests compare both)."""
         t0 = time.perf_counter()
-        self.use_envelope = envelope
+        self.use_envelope, self.options = envelope, options
         self.spec, self.world, self.dfa = spec, spec.world, spec.automaton
-        self.bdd = Backend(backend, max_memory=max_memory, reorder=reorder)
-        self.progress = progress
+        self.bdd = Backend(options.backend, max_memory=options.max_memory,
+                           reorder=options.reorder)
+        self.progress = progress = options.progress
         if progress.enabled:
             progress.nodes = self.bdd.node_count
         with self.bdd.guard():
@@ -99,11 +99,15 @@ class SymbolicEngine:
         return (lambda c: terminal), [0]
 
     # ----- methods ---------------------------------------------------------------------------
-    def solve(self, method: Method, tie_break: Optional[TieBreak] = None) -> Solution:
-        tie_break = check_tie_break(check_method(method, self.world), tie_break)
+    def solve(self, method: Method, tie_break: Optional[TieBreak] = None,
+              limits: Optional[Limits] = None) -> Solution:
+        """(``limits`` aside: it solves to the end, ``capabilities.anytime`` is False.)"""
+        tie_break = DEFAULT_TIE_BREAK.get(method) if tie_break is None else tie_break
         with self.bdd.guard():
-            solution = self._solve(method, tie_break)
-        return least_worst_case(solution, lambda: self.solve("worst-case", "worst-case"))
+            return self._solve(method, tie_break)
+
+    def alternative(self, solution: Solution) -> Solution:
+        return self.solve("worst-case", "worst-case")
 
     def _solve(self, method: str, tie_break: Optional[str]) -> Solution:
         start = time.perf_counter()
@@ -194,6 +198,20 @@ class SymbolicEngine:
         if "phases" in stats:
             stats["phases"] = {k: round(v, 4) for k, v in stats["phases"].items()}
         return stats
+
+    def table_strategy(self, moves) -> SymbolicStrategy:
+        """A strategy given as moves (region index, stage, knowledge tuple, next region index)
+        on the vertices it proved, and elsewhere the canonical sure-edge plan (any shortest
+        sure-edge plan keeps the bounds U): how a search strategy too large to value vertex by
+        vertex is valued on BDDs."""
+        enc, bdd = self.enc, self.bdd
+        with bdd.guard():
+            table = bdd.false
+            for x, q, k, t in moves:
+                table |= bdd.cube(enc.layout.move(x, q, k, t))
+            sure = value_layers(self.arena, lambda c: enc.accepting, [0], reveal="none")
+            plan = extract(self.arena, sure, reveal="none")
+            return SymbolicStrategy(enc, table | (plan & ~bdd.exist(list(enc.layout.xp), table)))
 
     def evaluate(self, strategy: SymbolicStrategy) -> Evaluation:
         return evaluate(self, strategy)
