@@ -15,7 +15,7 @@ if TYPE_CHECKING:
     from symreg.model import World
 
 # How a result shows itself in a notebook: its class -> its HTML. Filled by symreg.outputs.notebook, a
-# module above this one (it draws with report.py and plot.py), which the front door loads.
+# module above this one (it draws with report.py and plot/), which the front door loads.
 HTML_VIEWS: dict[type, Callable[[Any], str]] = {}
 
 

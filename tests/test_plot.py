@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from symreg.outputs import plot
+from symreg.outputs.plot import runs
 from symreg.errors import SymregError
 from symreg.language.parser import load, parse
 from symreg.result import Run
@@ -189,7 +190,7 @@ def drawn(monkeypatch):
         figures.append(fig)
         return Path(path)
 
-    monkeypatch.setattr(plot, "save_atomic", keep)
+    monkeypatch.setattr(runs, "save_atomic", keep)   # where plot_run looks it up
     return figures
 
 

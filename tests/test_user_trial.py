@@ -14,6 +14,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from symreg.outputs import plot
+from symreg.outputs.plot import comparisons, runs
 from symreg.model import OPEN
 from symreg.language.parser import load, parse
 from symreg.language.printer import to_srg
@@ -28,13 +29,13 @@ MAPS = ROOT / "maps"
 def drawn(monkeypatch):
     """The figures the command line draws (and writes)."""
     figures = []
-    real = plot.run_figure
+    real = runs.run_figure
 
     def keep(*args, **kwargs):
         figures.append(real(*args, **kwargs))
         return figures[-1]
 
-    monkeypatch.setattr(plot, "run_figure", keep)
+    monkeypatch.setattr(runs, "run_figure", keep)   # where plot_run looks it up
     return figures
 
 
@@ -228,8 +229,8 @@ def test_compare_takes_the_mean_exactly_where_plays_are_few(cli, tmp_path):
 def compared(monkeypatch):
     """The comparison figures the command line draws (and writes)."""
     figures = []
-    real = plot.comparison_figure
-    monkeypatch.setattr(plot, "comparison_figure",
+    real = comparisons.comparison_figure
+    monkeypatch.setattr(comparisons, "comparison_figure",
                         lambda rows, **kw: figures.append(real(rows, **kw)) or figures[-1])
     return figures
 

@@ -1,5 +1,5 @@
 """How results show themselves in Jupyter: the lines and tables a user reads in the terminal
-(report.py) as HTML, with a picture where one helps (plot.py's figures as inline PNGs): a run on
+(report.py) as HTML, with a picture where one helps (plot/'s figures as inline PNGs): a run on
 its map, the methods compared. Loading this module gives solutions and runs their view
 (``result.HTML_VIEWS``); the front door (api.py) loads it."""
 
