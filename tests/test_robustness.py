@@ -176,8 +176,8 @@ def test_every_bdd_failure_under_a_memory_limit_is_the_limit():
 
 def test_one_option_vocabulary():
     """An option means one thing with one spelling in every command (bench included)."""
-    from symreg.cli import _arguments
-    sub = next(a for a in _arguments()._actions if a.choices and "bench" in a.choices)
+    from symreg.cli.arguments import parser
+    sub = next(a for a in parser()._actions if a.choices and "bench" in a.choices)
     spellings = {o for p in sub.choices.values() for a in p._actions for o in a.option_strings}
     assert {"--quiet", "--max-memory", "--timeout"} <= spellings
     assert not spellings & {"-q", "--memory-limit"}
@@ -233,7 +233,7 @@ def test_no_output_overwrites_an_input(srg_file, cli, tmp_path, link, command):
 def test_every_output_option_is_declared():
     """New commands cannot bypass the check: each option that writes a file is declared."""
     import argparse
-    from symreg.cli import _arguments
+    from symreg.cli.arguments import parser
 
     def parsers(p):
         yield p
@@ -242,7 +242,7 @@ def test_every_output_option_is_declared():
                 for sub in action.choices.values():
                     yield from parsers(sub)
 
-    for p in parsers(_arguments()):
+    for p in parsers(parser()):
         declared = {rule.dest for rule in p.get_default("outputs") or ()}
         for action in p._actions:
             if action.dest in ("output", "plot"):

@@ -1,0 +1,26 @@
+"""``symreg solve``: a strategy synthesized, its regret and costs printed, the strategy file
+written with ``-o``."""
+
+from __future__ import annotations
+
+import json
+
+from symreg.runtime import deadline
+from symreg.strategy import save
+from symreg.outputs.report import format_solution
+from symreg.api import solve
+from symreg.cli.common import EXIT_OK, EXIT_UNWINNABLE, engine_for, load_spec
+
+
+def solve_command(args) -> int:
+    spec = load_spec(args.spec, args)
+    engine = engine_for(args, spec)
+    solution = solve(spec, args.method, engine, tie_break=args.tie_break)
+    deadline.finished()
+    if args.output and solution.strategy is not None:
+        save(solution, engine, args.output)
+    if args.json:
+        print(json.dumps(solution.to_json(), indent=2))
+    else:
+        print(format_solution(solution))
+    return EXIT_OK if solution.winnable else EXIT_UNWINNABLE
