@@ -11,7 +11,7 @@ import time
 from dataclasses import dataclass, replace
 from typing import Iterable, Iterator, Optional
 
-from symreg.engines.base import EngineOptions
+from symreg.engines.base import EngineOptions, Limits
 from symreg.pipeline.checks import check_tie_break
 from symreg.pipeline.pick import ENGINES
 from symreg.pipeline.solver import Solver
@@ -41,11 +41,15 @@ def _engine(spec: Spec, engine, backend: str) -> Solver:
 
 
 def solve(spec: Spec, method: str = "exact", engine="auto", backend: str = "cudd",
-          tie_break: Optional[str] = None) -> Solution:
+          tie_break: Optional[str] = None, time_limit: Optional[float] = None,
+          gap: Optional[float] = None) -> Solution:
     """``engine`` is one of ``ENGINES`` or a solver made by ``make_engine``; ``tie_break``
     (``vocabulary.TieBreak``) picks among the strategies attaining the method's value, by
-    default the least worst case (``pipeline.checks.check_tie_break``)."""
-    return _engine(spec, engine, backend).solve(method, tie_break)
+    default the least worst case (``pipeline.checks.check_tie_break``). With ``time_limit``
+    (seconds) or ``gap`` (a fraction, 0.05) the exact method may stop early with the best
+    strategy found and what is proven of it (``Solution.certificate``; docs/usage.md,
+    "Anytime answers")."""
+    return _engine(spec, engine, backend).solve(method, tie_break, Limits(time_limit, gap))
 
 
 WITNESS = "witness"   # --env witness: the world where the strategy's regret is attained
@@ -183,23 +187,28 @@ class Comparisons(list):
 
 def compare(spec: Spec, methods: Optional[Iterable[str]] = None, engine="auto",
             backend: str = "cudd", limit: int = 1000, seed: int = 0,
-            tie_break: Optional[str] = None) -> Comparisons:
+            tie_break: Optional[str] = None, time_limit: Optional[float] = None,
+            gap: Optional[float] = None) -> Comparisons:
     """Every method on one spec: exact regret, costs over every environment or a seeded
     sample of ``limit`` of them; ``tie_break`` for the methods it applies to
-    (``engine.TIED_METHODS``)."""
-    return Comparisons(compare_rows(spec, methods, engine, backend, limit, seed, tie_break))
+    (``vocabulary.TIED_METHODS``); ``time_limit`` and ``gap`` for the exact method's solve
+    (``solve``)."""
+    return Comparisons(compare_rows(spec, methods, engine, backend, limit, seed, tie_break,
+                                    time_limit, gap))
 
 
 def compare_rows(spec: Spec, methods: Optional[Iterable[str]] = None, engine="auto",
                  backend: str = "cudd", limit: int = 1000, seed: int = 0,
-                 tie_break: Optional[str] = None) -> Iterator[Comparison]:
+                 tie_break: Optional[str] = None, time_limit: Optional[float] = None,
+                 gap: Optional[float] = None) -> Iterator[Comparison]:
     """``compare`` one row at a time, so that a caller stopped by a time limit keeps the
     rows that finished. A row's seconds count its runs in the environments too."""
     check_tie_break("exact", tie_break)   # a bad value is an error before any work
     eng = _engine(spec, engine, backend)
     for method in comparable(spec) if methods is None else methods:
         solution = solve(spec, method, eng,
-                         tie_break=tie_break if method in TIED_METHODS else None)
+                         tie_break=tie_break if method in TIED_METHODS else None,
+                         time_limit=time_limit, gap=gap)
         if solution.strategy is None:
             yield Comparison(method, solution, None, 0, spec.world.environment_count, [],
                              None, solution.seconds)
@@ -248,12 +257,14 @@ def _mean(total: int, count: int) -> Optional[float | int]:
 
 
 def simulate(spec: Spec, env: "str | Environment", method: str = "exact", engine="auto",
-             backend: str = "cudd", tie_break: Optional[str] = None
+             backend: str = "cudd", tie_break: Optional[str] = None,
+             time_limit: Optional[float] = None, gap: Optional[float] = None
              ) -> tuple[Solution, Optional[Run]]:
     """Run the method's strategy in ``env``: a named environment, ``witness`` or an
-    ``Environment`` (e.g. from ``assigned_environment``)."""
+    ``Environment`` (e.g. from ``assigned_environment``); ``time_limit`` and ``gap`` as
+    ``solve`` reads them."""
     eng = _engine(spec, engine, backend)
-    solution = solve(spec, method, eng, tie_break=tie_break)
+    solution = solve(spec, method, eng, tie_break=tie_break, time_limit=time_limit, gap=gap)
     if solution.strategy is None:
         return solution, None
     actual = _actual(spec, env, solution)

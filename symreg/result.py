@@ -71,7 +71,8 @@ class Evaluation:
 
 @dataclass(frozen=True)
 class Certificate:
-    """What an anytime solve proved (docs/design.md, "Anytime answers"): the returned
+    """What an anytime solve proved (docs/design.md, "Anytime answers: certified regret and a
+    proven lower bound"): the returned
     strategy's regret is at most ``upper`` (its exact evaluation where ``evaluated``, else a
     proven bound), and the least regret at least ``lower``; ``stopped``: why the solve ended
     before they met ("time limit", "gap", "test budget"), None where they meet."""

@@ -8,12 +8,12 @@ from pathlib import Path
 
 from hypothesis import given, settings
 
+from symreg.api import make_engine
 from symreg.engines.base import EngineOptions
 from symreg.language.parser import load, parse
 from symreg.language.printer import to_srg
 from symreg.runtime.progress import Progress
 from symreg.engines.search import SearchEngine
-from symreg.engines.symbolic import SymbolicEngine
 from worlds import worlds
 
 FIREFIGHTING = Path(__file__).resolve().parent.parent / "specs" / "firefighting.srg"
@@ -42,9 +42,9 @@ class Recorder(Progress):
         self.phases[-1]["rounds"] += 1
 
 
-def recorded(spec, methods=("exact", "paper"), engine=SymbolicEngine) -> list[dict]:
+def recorded(spec, methods=("exact", "paper"), engine="symbolic") -> list[dict]:
     progress = Recorder()
-    engine = engine(spec, EngineOptions(progress=progress))
+    engine = make_engine(spec, engine, progress=progress)
     for method in methods:
         engine.solve(method)
     return progress.phases
@@ -68,7 +68,7 @@ def test_every_phase_of_the_case_study_advances():
               patterns=False))
 def test_spans_hold_the_values(world):
     spec = parse(to_srg(world), "<random>")
-    phases = [p for engine in (SymbolicEngine, SearchEngine)
+    phases = [p for engine in ("symbolic", "search")
               for p in recorded(spec, ("exact", "worst-case", "optimistic"), engine)]
     for p in phases:
         if p["span"] is not None:

@@ -11,12 +11,12 @@ import math
 from hypothesis import event, given, settings
 
 from bruteforce import BruteForce
+from symreg.api import make_engine
 from symreg.engines.base import EngineOptions
 from symreg.engines.explicit import ExplicitEngine
 from symreg.language.parser import parse
 from symreg.language.printer import to_srg
 from symreg.reason import impossibility, unwinnable_reason
-from symreg.engines.search import SearchEngine
 from symreg.engines.symbolic import SymbolicEngine
 from worlds import worlds
 
@@ -54,7 +54,7 @@ def test_impossibility_against_bruteforce(world):
 def test_reason_identical_across_engines(world):
     spec = parse(to_srg(world), "<random>")
     engines = [ExplicitEngine(spec), SymbolicEngine(spec, EngineOptions(backend="cudd")),
-               SymbolicEngine(spec, EngineOptions(backend="autoref")), SearchEngine(spec)]
+               SymbolicEngine(spec, EngineOptions(backend="autoref")), make_engine(spec, "search")]
     winnable = {e.winnable for e in engines}
     assert len(winnable) == 1
     solutions = [e.solve(m) for e in engines for m in ("exact", "optimistic")]
@@ -99,6 +99,6 @@ def test_defeated_through_what_it_shows():
     spec = parse(LATE, "<late>")
     assert impossibility(spec.world, spec.automaton) is None
     reasons = {e.solve("exact").reason
-               for e in (ExplicitEngine(spec), SymbolicEngine(spec), SearchEngine(spec))}
+               for e in (ExplicitEngine(spec), SymbolicEngine(spec), make_engine(spec, "search"))}
     assert reasons == {unwinnable_reason(spec.world, spec.automaton)}
     assert "can be done in every environment" in reasons.pop()

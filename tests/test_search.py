@@ -236,11 +236,11 @@ def test_evaluation_of_large_search_strategies(seed, way, monkeypatch):
         monkeypatch.setattr(symreg.engines.search, "bounded_evaluation", lambda *args: None)
     world, spec = drawn(seed, lambda rng: shortcut_world(rng, max_regions=6, max_doors=4),
                         lambda spec: ExplicitEngine(spec).winnable)
-    explicit, search = ExplicitEngine(spec), SearchEngine(spec)
+    explicit, search = ExplicitEngine(spec), make_engine(spec, "search")
     for method in ("exact", "worst-case"):
         got, ref = search.solve(method, "none"), explicit.solve(method)
         expected = way if method == "exact" else "symbolic"
-        if expected == "symbolic" and not search.arena.atoms.monotone:
+        if expected == "symbolic" and not search.engine.arena.atoms.monotone:
             assert got.engine == "symbolic" and "too many" in got.stats["fallback"]
         else:
             assert got.stats["evaluation"] == expected
@@ -286,12 +286,12 @@ def test_strategy_relation_with_pending_doors(seed):
                 shortcut_world(rng, max_regions=6, max_doors=3))
 
     def accept(spec):
-        search = SearchEngine(spec)
-        return search.winnable and search.arena.atoms.monotone and all(
+        search = make_engine(spec, "search")
+        return search.winnable and search.engine.arena.atoms.monotone and all(
             search.solve("exact", t).engine == "search" for t in ("none", "worst-case"))
 
     world, spec = drawn(seed, make, accept)
-    search = SearchEngine(spec)
+    search = make_engine(spec, "search")
     for tie_break in ("none", "worst-case"):
         got = search.solve("exact", tie_break)
         assert got.strategy.table is not None
@@ -318,7 +318,7 @@ def test_evaluation_of_large_search_strategies_with_patterns(seed, monkeypatch):
     monkeypatch.setattr(symreg.engines.search, "visit", lambda *args: None)
     world = patterns(4, 4, seed)
     spec = parse(to_srg(world), "grid")
-    explicit, search = ExplicitEngine(spec), SearchEngine(spec)
+    explicit, search = ExplicitEngine(spec), make_engine(spec, "search")
     got = search.solve("exact", "none")
     assert got.engine == "search" and got.stats["evaluation"] == "bounded"
     again = evaluate(explicit.arena, explicit.best, got.strategy.choose)

@@ -32,7 +32,6 @@ from symreg.worlds.ctp import to_world
 from symreg.worlds.generate import as_spec
 from symreg.outputs.report import solution_lines
 from symreg.strategy import read
-from symreg.engines.symbolic import SymbolicEngine
 from test_ctp import _random_graph
 from test_engines import outcome, reached
 from worlds import WAREHOUSE, grid_world, worlds
@@ -267,7 +266,7 @@ def test_methods_without_a_value_function():
     """paper and optimistic: no tie-break (null); one given explicitly is an error, the
     default and "none" are not."""
     spec = parse(WAREHOUSE, "warehouse.srg")
-    engine = ExplicitEngine(spec)
+    engine = make_engine(spec, "explicit")     # the pipeline checks the tie-break
     for method in ("paper", "optimistic"):
         assert engine.solve(method).tie_break is None
         assert engine.solve(method, "none").tie_break is None

@@ -13,6 +13,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from symreg.api import make_engine
 from symreg.outputs import plot
 from symreg.outputs.plot import comparisons, runs
 from symreg.model import OPEN
@@ -129,10 +130,10 @@ def test_a_free_space_plan_too_large_to_value_one_by_one_gives_up_early(rooms40,
     real = search.optimistic_plan
     monkeypatch.setattr(search, "optimistic_plan",
                         lambda world, dfa, k: plans.append(k) or real(world, dfa, k))
-    engine = search.SearchEngine(rooms40)
+    engine = make_engine(rooms40, "search")
     solution = engine.solve("optimistic")
     assert solution.engine == "symbolic" and "free-space plan" in solution.stats["fallback"]
-    assert len(plans) <= search.PLAN_BUDGET // engine.arena.graph.states
+    assert len(plans) <= search.PLAN_BUDGET // engine.engine.arena.graph.states
     phases = solution.stats["phases"]
     assert phases["search_first_try"] > 0
     assert solution.seconds == pytest.approx(sum(phases.values()), abs=1e-3)

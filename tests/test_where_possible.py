@@ -14,18 +14,18 @@ from hypothesis import event, given, note, settings
 from hypothesis import strategies as st
 
 from bruteforce import BruteForce
+from symreg.api import make_engine
 from symreg.engines.base import EngineOptions
 from symreg.engines.explicit import ExplicitEngine
 from symreg.language.parser import parse
 from symreg.language.printer import to_srg
-from symreg.engines.search import SearchEngine
 from symreg.strategy import Controller, read
 from symreg.engines.symbolic import SymbolicEngine
 from worlds import CUT_OFF, shortcut_world, worlds
 
 ENGINES = {"explicit": ExplicitEngine, "symbolic": SymbolicEngine,
            "autoref": lambda spec: SymbolicEngine(spec, EngineOptions(backend="autoref")),
-           "search": SearchEngine}
+           "search": lambda spec: make_engine(spec, "search")}
 METHODS = ("exact", "worst-case", "optimistic")
 
 

@@ -6,11 +6,12 @@ from __future__ import annotations
 
 import os
 import sys
+import traceback
 
 from symreg.runtime import deadline, memory
 from symreg.errors import SymregError
 from symreg.bdd.backend import bdd_limit
-from symreg.cli.common import EXIT_ERROR, EXIT_OK, max_memory
+from symreg.cli.common import EXIT_ERROR, EXIT_INTERNAL, EXIT_OK, max_memory
 from symreg.cli.paths import check_paths
 from symreg.cli.compare import compare_command, show_comparison
 from symreg.cli.bench import bench_command
@@ -19,7 +20,7 @@ from symreg.cli.arguments import parser
 
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
-    seconds = getattr(args, "time_limit", None)  # bench has its own per run
+    seconds = None if args.run is bench_command else getattr(args, "timeout", None)  # (per run)
     if seconds:
         return deadline.run(lambda: _run(args), seconds, lambda reports: _killed(args, reports))
     return _run(args)
@@ -40,6 +41,11 @@ def _run(args) -> int:
     except BrokenPipeError:  # piped into `head`: stop quietly (Python's documented recipe)
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_OK
+    except Exception as error:  # a bug: not "no strategy" (1) nor a bad input (2)
+        traceback.print_exc(file=sys.stderr)
+        print(f"symreg: internal error, a bug in symreg ({type(error).__name__}: {error}); "
+              "please report it with the traceback above", file=sys.stderr)
+        return EXIT_INTERNAL
 
 
 def _killed(args, reports: list[dict]) -> int | None:

@@ -13,7 +13,7 @@ from symreg.worlds.generate import FAMILIES
 from symreg.vocabulary import TIE_BREAKS
 from symreg.api import ENGINES, METHODS
 from symreg.cli.paths import add_input, add_output
-from symreg.cli.values import (_cell, _count, _label, _methods, _point, _point_label, _positive,
+from symreg.cli.values import (_cell, _count, _gap, _label, _methods, _point, _point_label, _positive,
                                _rescue, _size)
 from symreg.cli.check import check_command
 from symreg.cli.dfa import dfa_command
@@ -28,7 +28,8 @@ from symreg.cli.bench import bench_command
 
 DESCRIPTION = ("Minimum-regret strategies for a robot with a co-safe LTL task in a partly known "
                "map: write the world in a .srg file, then check, solve, simulate, compare and "
-               "export. Exit codes: 0 done, 1 no strategy guarantees the task, 2 an error.")
+               "export. Exit codes: 0 done, 1 no strategy guarantees the task, 2 an error, 3 an "
+               "internal error (a bug in symreg).")
 
 
 def parser() -> argparse.ArgumentParser:
@@ -99,6 +100,8 @@ def _view(sub) -> None:
               help="the world the strategy was solved for (the file holds its hash, not its map)")
     add_output(p, "-o", "--output", metavar="PAGE.html", suffixes=(".html",),
                help="write the page here (default: STRATEGY with the suffix .html)")
+    p.add_argument("--where-possible", action="store_true",
+                   help="the spec's task owed only where possible, as the strategy was solved")
     p.set_defaults(run=view_command)
 
 
@@ -293,8 +296,15 @@ def _engine_options(p: argparse.ArgumentParser, method: bool = True) -> None:
                    help="BDD package of the symbolic engine")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--quiet", action="store_true", help="no progress bars on stderr")
-    p.add_argument("--timeout", type=_positive, metavar="S", dest="time_limit",
+    p.add_argument("--timeout", type=_positive, metavar="S",
                    help="give up (exit 2, no output file) after S seconds")
+    p.add_argument("--time-limit", type=_positive, metavar="S",
+                   help="anytime: after S seconds, the best strategy found (exit 0), its regret "
+                        "proven at most what is printed and the least regret at least the "
+                        "lower bound (the exact method, where the search solves it)")
+    p.add_argument("--gap", type=_gap, metavar="G",
+                   help="anytime: stop once (regret - lower bound) / regret is at most G (a "
+                        "fraction: 0.05)")
     p.add_argument("--max-memory", type=_positive, metavar="MiB",
                    help="a limit on the resident memory of the whole process (MiB); "
                         "reaching it is an error (exit 2, no output file)")

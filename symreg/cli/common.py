@@ -10,7 +10,7 @@ from symreg.language.parser import load
 from symreg.runtime.progress import Progress
 from symreg.api import make_engine
 
-EXIT_OK, EXIT_UNWINNABLE, EXIT_ERROR = 0, 1, 2
+EXIT_OK, EXIT_UNWINNABLE, EXIT_ERROR, EXIT_INTERNAL = 0, 1, 2, 3
 
 
 def load_spec(path: str, args=None):
@@ -25,6 +25,11 @@ def engine_for(args, spec):
     """The engine the options ask for, with its progress bars and memory limit."""
     return make_engine(spec, args.engine, args.backend, Progress.for_terminal(args.quiet),
                        max_memory(args), args.reorder)
+
+
+def anytime(args) -> dict:
+    """--time-limit and --gap, as ``solve``, ``simulate`` and ``compare`` take them."""
+    return {"time_limit": getattr(args, "time_limit", None), "gap": getattr(args, "gap", None)}
 
 
 def max_memory(args) -> int | None:

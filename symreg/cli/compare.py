@@ -10,7 +10,8 @@ from symreg.runtime import deadline
 from symreg.errors import ResourceLimit
 from symreg.outputs.report import format_comparison
 from symreg.api import comparable, compare_rows
-from symreg.cli.common import EXIT_ERROR, EXIT_OK, EXIT_UNWINNABLE, engine_for, load_spec
+from symreg.cli.common import (EXIT_ERROR, EXIT_OK, EXIT_UNWINNABLE, anytime, engine_for,
+                               load_spec)
 
 
 def compare_command(args) -> int:
@@ -19,7 +20,7 @@ def compare_command(args) -> int:
         spec = load_spec(args.spec, args)
         args.methods = args.methods or list(comparable(spec))
         for row in compare_rows(spec, args.methods, engine_for(args, spec),
-                                tie_break=args.tie_break):
+                                tie_break=args.tie_break, **anytime(args)):
             rows.append(row)
             deadline.report(row.to_json())
     except ResourceLimit as limit:  # keep the rows that finished, not the frames (BDDs)

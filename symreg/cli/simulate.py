@@ -12,7 +12,8 @@ from symreg.errors import SymregError
 from symreg.strategy import read as read_strategy
 from symreg.outputs.report import format_run, format_solution
 from symreg.api import assigned_environment, simulate, simulate_strategy_file
-from symreg.cli.common import EXIT_OK, EXIT_UNWINNABLE, engine_for, load_spec
+from symreg.cli.common import (EXIT_ERROR, EXIT_OK, EXIT_UNWINNABLE, anytime, engine_for,
+                               load_spec)
 
 
 def simulate_command(args) -> int:
@@ -24,11 +25,11 @@ def simulate_command(args) -> int:
         solution = None
     else:
         solution, run = simulate(spec, env, args.method, engine_for(args, spec),
-                                 tie_break=args.tie_break)
+                                 tie_break=args.tie_break, **anytime(args))
     deadline.finished()
     if run is None:
         print(format_solution(solution), file=sys.stderr)
-        return EXIT_UNWINNABLE
+        return EXIT_UNWINNABLE if not solution.winnable else EXIT_ERROR  # (none in time)
     if args.plot:
         from symreg.outputs.plot import plot_run
         method = read_strategy(args.strategy).method if args.strategy else args.method

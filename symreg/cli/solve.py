@@ -4,19 +4,23 @@ written with ``-o``."""
 from __future__ import annotations
 
 import json
+import sys
 
 from symreg.runtime import deadline
 from symreg.strategy import save
 from symreg.outputs.report import format_solution
 from symreg.api import solve
-from symreg.cli.common import EXIT_OK, EXIT_UNWINNABLE, engine_for, load_spec
+from symreg.cli.common import EXIT_ERROR, EXIT_OK, EXIT_UNWINNABLE, anytime, engine_for, load_spec
 
 
 def solve_command(args) -> int:
     spec = load_spec(args.spec, args)
     engine = engine_for(args, spec)
-    solution = solve(spec, args.method, engine, tie_break=args.tie_break)
+    solution = solve(spec, args.method, engine, tie_break=args.tie_break, **anytime(args))
     deadline.finished()
+    if solution.winnable and solution.evaluation is None:   # no strategy within the limits
+        print(format_solution(solution), file=sys.stderr)
+        return EXIT_ERROR
     if args.output and solution.strategy is not None:
         save(solution, engine, args.output)
     if args.json:

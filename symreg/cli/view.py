@@ -16,7 +16,7 @@ def view_command(args) -> int:
     output = args.output or str(Path(args.strategy).with_suffix(".html"))
     if same_file(output, args.strategy) or same_file(output, args.spec):
         raise SymregError(f"refusing to write {output}: it is an input; give -o PAGE.html")
-    data = write_page(load_spec(args.spec), read_strategy(args.strategy), output)
+    data = write_page(load_spec(args.spec, args), read_strategy(args.strategy), output)
     print(f"wrote {output}: {len(data['tree']['vertices'])} knowledge states of the "
           f"{data['method']} strategy on {data['world']}")
     return EXIT_OK

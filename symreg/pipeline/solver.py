@@ -32,6 +32,10 @@ class Solver:
         self._built: dict[str, Engine] = {}
 
     @property
+    def world(self):
+        return self.spec.world
+
+    @property
     def name(self) -> str:
         """The engine that solves every method it can (for auto, the search or the layers)."""
         return self.picked.engine
@@ -80,7 +84,7 @@ class Solver:
         solution = least_worst_case(solution, engine.alternative)
         if limits is not None:
             solution = _certified(solution)
-        return _with_expected_cost(self.spec, solution)
+        return _with_expected_cost(self.spec, solution, limits)
 
     def _for(self, method: str, tie_break: Optional[str]) -> Pick:
         """The engine for this method: the picked one, unless its capabilities say no."""
@@ -128,15 +132,20 @@ def _handed_back(solution: Solution, delegated: Delegated) -> Solution:
     return replace(solution, seconds=solution.seconds + delegated.seconds, stats=stats)
 
 
-def _with_expected_cost(spec: Spec, solution: Solution) -> Solution:
+def _with_expected_cost(spec: Spec, solution: Solution, limits: Optional[Limits]) -> Solution:
     """The solution with its strategy's expected cost where the world's doors have
-    probabilities (``expected.py``), within a share of the solve's time; the search gives
-    its own where its evaluation found the strategy's vertices."""
+    probabilities (``expected.py``), within a share of the solve's time (under a time limit,
+    within what is left of it); the search gives its own where its evaluation found the
+    strategy's vertices."""
     if solution.expected is not None or solution.strategy is None \
             or not expected.applies(spec.world):
         return solution
     if not solution.evaluation.winning:
         return replace(solution, expected=ExpectedCost(
             None, "the strategy does not guarantee the task"))
+    if limits is not None and limits.seconds is not None:
+        seconds, floor = max(0.0, limits.seconds - solution.seconds), 0
+    else:
+        seconds, floor = expected.SHARE * solution.seconds, expected.FLOOR
     return replace(solution, expected=expected.expected_cost(
-        spec.world, spec.automaton, solution.strategy, expected.SHARE * solution.seconds))
+        spec.world, spec.automaton, solution.strategy, seconds, floor))

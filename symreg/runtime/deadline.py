@@ -55,9 +55,9 @@ def run(work: Callable[[], int], seconds: float,
         try:
             with alarm(seconds - (time.monotonic() - start), limit_message(seconds)):
                 code = work()
-        except BaseException:   # a bug, not a limit: shown as Python shows it, exit 1
+        except BaseException:   # a bug, not a limit: shown as Python shows it, exit 3
             sys.excepthook(*sys.exc_info())
-            code = 1
+            code = 3
         finally:
             sys.stdout.flush()
             sys.stderr.flush()

@@ -56,9 +56,9 @@ TIE_BREAK_ALLOWANCE = 20_000
 """Tests and vertices the tie-break may always spend, where half the search's is less
 (docs/bench/decisions.md, "The tie-break's allowance")."""
 
-INCUMBENT_SHARE, SEARCH_SHARE = 0.25, 0.8
-"""Where an anytime solve's seconds end for its first incumbent (the free-space plan, valued
-exactly) and for the search; the rest is for valuing the strategy the search proved."""
+SEARCH_SHARE = 0.8
+"""The share of an anytime solve's seconds the search may take: the rest is for valuing the
+strategy it proved (``_anytime``)."""
 
 PLANNER_ALLOWANCE = 2_000
 """Tests the worst-case method's strategy may always cost (its search and its tie-break), where
@@ -75,15 +75,6 @@ class Searched:
     thresholds: int
     vertices: int
     upper: float = INF      # the proven upper bound at the roots when it ended
-    incumbent: Optional["Incumbent"] = None   # an anytime search's first strategy
-
-
-@dataclass
-class Incumbent:
-    """A strategy valued exactly before an anytime search, to narrow it from above."""
-    chosen: "Chosen"
-    plays: "Plays"
-    evaluation: Evaluation
 
 
 @dataclass
@@ -242,11 +233,9 @@ class SearchEngine:
             progress.tests(game.tests)
         game = Game(self.arena, "regret" if method == "exact" else "cost", checkpoint,
                     self.budget)
-        gap, incumbent, above = None, None, INF
+        gap = None
         if limits is not None:
             gap, game.test_limit = limits.gap, limits.tests
-            incumbent = self._incumbent(self._end(limits, start, INCUMBENT_SHARE))
-            above = incumbent.evaluation.regret if incumbent else INF
             end = self._end(limits, start, SEARCH_SHARE)
             if end is not None:
                 game.stop = lambda: "time limit" if time.perf_counter() > end else None
@@ -259,10 +248,9 @@ class SearchEngine:
         bounds = [game.bounds(v) for v in self.roots]   # the value lies between them
         with progress.phase(f"{method} strategy: tests between the bounds", unit="tests",
                             bracket=(max(lo for lo, _ in bounds), max(hi for _, hi in bounds))):
-            value = game.value(self.roots, progress=narrowed, gap=gap, above=above)
+            value = game.value(self.roots, progress=narrowed, gap=gap)
         upper = value if limits is None else game.root_upper(self.roots)
-        return Searched(game, value, game.tests, len(thresholds) + 1, len(game.lo), upper,
-                        incumbent)
+        return Searched(game, value, game.tests, len(thresholds) + 1, len(game.lo), upper)
 
     def _end(self, limits: Limits, start: float, share: float) -> Optional[float]:
         """When ``share`` of an anytime solve's seconds (counted from before the bounds were
@@ -271,29 +259,14 @@ class SearchEngine:
             return None
         return start - sum(self.phases.values()) + share * limits.seconds
 
-    def _incumbent(self, deadline: Optional[float]) -> Optional[Incumbent]:
-        """The free-space plan (the optimistic traveller), valued exactly by ``deadline``, or
-        None where it does not guarantee the task or its vertices are too many by then."""
-        chosen = Chosen(self._free_space_plan(), None)
-        plays = visit(self.arena, chosen.choose, self.roots,
-                      EVALUATION_BUDGET // self.arena.graph.states, deadline)
-        evaluation = plays.evaluation(deadline) if isinstance(plays, Plays) else None
-        if evaluation is None:
-            return None
-        return Incumbent(chosen, plays, evaluation)
-
     def _anytime(self, searched: Searched, start: float, limits: Limits) -> Solution:
-        """The answer of a search stopped before its bounds met: the better of the strategy its
-        proofs make (``Game.choose``, its regret at most the roots' proven bound, valued exactly
-        where there is time) and the incumbent (valued before the search), and what is proven
-        of it (``Certificate``)."""
-        game, lower, incumbent = searched.game, searched.value, searched.incumbent
+        """The answer of a search stopped before its bounds met: the strategy its proofs make
+        (``Game.choose``: its regret is at most the roots' proven bound), valued exactly where
+        there is time, and what is proven of it (``Certificate``)."""
+        game, lower = searched.game, searched.value
         t0 = time.perf_counter()
         chosen, evaluation, plays, way = None, None, None, "bound"
-        if incumbent is not None and incumbent.evaluation.regret <= searched.upper:
-            chosen, plays, evaluation = incumbent.chosen, incumbent.plays, incumbent.evaluation
-            way = "search"
-        elif searched.upper < INF:
+        if searched.upper < INF:
             chosen = Chosen(game.choose, game.move)
             deadline = self._end(limits, start, 1.0)
             with self.progress.phase("exact evaluation"):

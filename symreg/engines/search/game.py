@@ -226,22 +226,24 @@ class Game:
         return extra
 
     # ----- the search --------------------------------------------------------------------
-    def value(self, roots: list[Key], progress=None, gap: Optional[float] = None,
-              above: float = INF) -> float:
+    def value(self, roots: list[Key], progress=None, gap: Optional[float] = None) -> float:
         """max over ``roots`` of V, with every root's proving moves remembered. The threshold
         walks up from the lower bound while its steps are few; a long walk (the regret far
         above L, as where no passage is sure) gallops, then bisects between the proven bounds
         (docs/bench/decisions.md, "Thresholds that gallop"). An anytime search (``stop``,
-        ``test_limit`` or ``gap`` set) walks fewer steps, bisects below ``above`` (the regret of
-        a strategy valued before), and may end early with the proven lower bound, ``stopped``
-        saying why (``root_upper`` is then what the remembered moves prove)."""
+        ``test_limit`` or ``gap`` set) first tests the ``ceiling`` where no strategy is proven
+        yet (the first strategy it finds, as good as any for a start: an incumbent), walks
+        fewer steps, and may end early with the proven lower bound, ``stopped`` saying why
+        (``root_upper`` is then what the remembered moves prove)."""
         anytime = self.stop is not None or self.test_limit is not None or gap is not None
-        lo, hi = max(self.lower(v) for v in roots), above
+        lo, hi = max(self.lower(v) for v in roots), INF
         walked, step, walk = 0, 1, ANYTIME_WALK if anytime else WALK
         while lo < hi:
             if anytime and self._close_enough(roots, lo, min(hi, self.root_upper(roots)), gap):
                 break
-            if walked < walk:
+            if anytime and walked == 0 and self.root_upper(roots) == INF:
+                b = self.ceiling()
+            elif walked < walk:
                 b = lo
             elif hi == INF:
                 b, step = lo + step, 2 * step
@@ -275,6 +277,14 @@ class Game:
             self.stopped = "gap"
             return True
         return False
+
+    def ceiling(self) -> float:
+        """A threshold above the value of every winning vertex: an optimal strategy's plays
+        repeat no vertex, and knowledge grows at most once per atom, so a play makes at most
+        states x (atoms + 1) steps, none dearer than the dearest passage."""
+        g = self.arena.graph
+        dearest = max((w for out in g.out for _, w, _ in out), default=0)
+        return dearest * g.states * (self.arena.atoms.all.bit_count() + 1) + 1
 
     def root_upper(self, roots: list[Key]) -> float:
         """The proven upper bound at the roots: the regret of ``choose``'s strategy is at

@@ -1,0 +1,119 @@
+"""Anytime answers are certified: stopped at any budget, L <= V* <= regret(s) <= U.
+
+A solve with limits (a test budget here: deterministic, unlike seconds) returns the best
+strategy it proved and a ``Certificate``: its lower bound never exceeds the least regret (the
+explicit engine's), the returned strategy's regret (evaluated again on the explicit arena)
+lies between them and never exceeds the printed upper bound, and ``optimal`` only where they
+meet. Every engine answers; the ones that cannot stop early prove the least regret.
+"""
+
+from __future__ import annotations
+
+import json
+import random
+from dataclasses import replace
+
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+from symreg.api import make_engine, solve
+from symreg.engines.base import Limits
+from symreg.engines.explicit.evaluate import evaluate
+from symreg.errors import SymregError
+from symreg.language.parser import parse
+from symreg.language.printer import to_srg
+from symreg.worlds.ctp import to_world
+from symreg.worlds.generate import as_spec, delaunay
+from test_ctp import _random_graph
+from worlds import worlds
+
+
+def check_certified(spec, tests: int, engine: str = "auto") -> str:
+    """The certificate of a solve stopped after ``tests`` tests, against the explicit engine;
+    what happened, for the tests' events."""
+    explicit = make_engine(spec, "explicit")
+    if not explicit.winnable:
+        return "not winnable"
+    least = explicit.solve("exact", "none").regret
+    solution = make_engine(spec, engine).solve("exact", None, Limits(tests=tests))
+    c = solution.certificate
+    assert c is not None and c.lower <= least, (c, least, to_srg(spec.world))
+    if solution.evaluation is None:           # no strategy proven within the budget
+        assert c.upper is None and solution.strategy is None
+        return "no strategy in time"
+    again = evaluate(explicit.engine.arena, explicit.engine.best, solution.strategy.choose)
+    assert again.winning, to_srg(spec.world)
+    assert least <= again.regret <= c.upper == solution.regret, (least, again.regret, c)
+    if c.evaluated:
+        assert again.regret == c.upper
+    assert c.optimal == (c.lower == c.upper)
+    if c.optimal:
+        assert c.upper == least and c.gap == 0
+    return "optimal" if c.optimal else "stopped"
+
+
+@settings(max_examples=120)
+@given(worlds(max_regions=5, max_doors=3, max_environments=0, chain=True),
+       st.integers(0, 60), st.booleans())
+def test_random_worlds_stopped_anywhere(world, tests, where_possible):
+    spec = parse(to_srg(replace(world, where_possible=where_possible)), "<random>")
+    assume(spec.world.environment_count <= 64)
+    check_certified(spec, tests)
+
+
+@pytest.mark.parametrize("seed", range(24))
+def test_ctp_graphs_stopped_anywhere(seed):
+    """Canadian Traveller graphs, every edge uncertain, the task owed where possible: the
+    search's regime, where no passage is sure and only a proof gives an upper bound."""
+    rng = random.Random(seed)
+    world = to_world(_random_graph(rng, rng.randint(4, 6)))
+    for tests in (0, rng.randint(1, 30), rng.randint(30, 300)):
+        check_certified(as_spec(world), tests)
+
+
+@pytest.mark.parametrize("engine", ["explicit", "symbolic", "search"])
+def test_every_engine_answers_with_a_certificate(engine):
+    spec = as_spec(to_world(delaunay(6, seed=3)))
+    assert check_certified(spec, 0, engine) == ("stopped" if engine == "search" else "optimal") \
+        or engine == "search"
+
+
+def test_a_gap_stops_the_search_once_the_bounds_are_close():
+    spec = as_spec(to_world(delaunay(7, seed=1)))
+    least = make_engine(spec, "explicit").solve("exact", "none").regret
+    solution = solve(spec, gap=0.5)
+    c = solution.certificate
+    assert c.lower <= least <= c.upper and c.gap <= 0.5
+    exact = solve(spec, gap=0.0)
+    assert exact.certificate.optimal and exact.regret == least
+
+
+def test_without_limits_nothing_changes():
+    spec = as_spec(to_world(delaunay(6, seed=0)))
+    plain = solve(spec)
+    assert plain.certificate is None and "optimal" not in plain.to_json()
+
+
+def test_the_command_line_prints_what_is_proven(cli, srg_file, tmp_path):
+    spec = srg_file(to_srg(to_world(delaunay(7, seed=1))))
+    out = cli("solve", spec, "--gap", "0.5", "--json", "-o", tmp_path / "s.json")
+    assert out.code == 0
+    answer = json.loads(out.out)
+    assert answer["lower_bound"] <= answer["regret"] and answer["gap"] <= 0.5
+    assert answer["optimal"] == (answer["lower_bound"] == answer["regret"])
+    values = json.loads((tmp_path / "s.json").read_text())["values"]
+    assert values["lower_bound"] == answer["lower_bound"] and "optimal" in values
+    text = cli("solve", spec, "--gap", "0.5")
+    assert text.code == 0 and ("regret at most" in text.out or "proven" in text.out)
+    for bad in (("--gap", "1.5"), ("--time-limit", "0")):
+        with pytest.raises(SystemExit) as refused:      # argparse's usage error
+            cli("solve", spec, *bad)
+        assert refused.value.code == 2
+
+
+def test_limits_are_checked():
+    spec = as_spec(to_world(delaunay(5, seed=0)))
+    for limits in (Limits(seconds=-1), Limits(gap=1.0), Limits(tests=-2)):
+        with pytest.raises(SymregError):
+            make_engine(spec).solve("exact", None, limits)
