@@ -23,7 +23,7 @@ from symreg.outputs.notebook import comparison_html   # and how solutions and ru
 from symreg.play import every_play, run as play_in
 from symreg.runtime.progress import SILENT, Progress
 from symreg.reason import run_ending
-from symreg.result import Run, Solution
+from symreg.result import Evaluation, Run, Solution
 
 def make_engine(spec: Spec, engine: str = "auto", backend: str = "cudd",
                 progress: Progress = SILENT, max_memory: Optional[int] = None,
@@ -100,23 +100,27 @@ def _misfit(fact: Fact, text: str) -> SymregError:
                        f"one of them or its number (1 to {len(fact.domain)}), not {text!r}")
 
 
-def _actual(spec: Spec, env: "str | Environment", solution: Optional[Solution]) -> Environment:
+def _actual(spec: Spec, env: "str | Environment", evaluation: Optional[Evaluation],
+            method: str) -> Environment:
     """A named environment, an ad-hoc one, or (``witness``, unless the spec names one so)
-    the world where the solution's regret is attained."""
+    the world where the strategy's regret is attained (``evaluation``'s witness)."""
     if isinstance(env, Environment):
         return env
-    if env == WITNESS and WITNESS not in {e.name for e in spec.world.environments}:
-        if solution is None:
-            raise SymregError("--env witness needs the solver's strategy, not a strategy file: "
-                              "run it without --strategy")
-        witness = solution.evaluation.witness
+    if wants_witness(spec, env):
+        witness = evaluation.witness
         if witness is None:
-            raise SymregError(f"the {solution.method} strategy does not guarantee the task, so "
-                              f"no world attains its regret: {solution.evaluation.failure}")
+            why = (evaluation.failure if not evaluation.winning else "its plays were too many to "
+                   "value in the time it had, so no world was found")
+            raise SymregError(f"the {method} strategy has no witness: {why}")
         facts = spec.world.facts
         return Environment(WITNESS, tuple(f.domain.index(witness.environment[f.name])
                                           for f in facts))
     return Environment(env, environment_values(spec, env))
+
+
+def wants_witness(spec: Spec, env: "str | Environment") -> bool:
+    """``--env witness``, where the spec has no environment of that name."""
+    return env == WITNESS and WITNESS not in {e.name for e in spec.world.environments}
 
 
 def sample_environments(spec: Spec, limit: int = 1000,
@@ -267,21 +271,26 @@ def simulate(spec: Spec, env: "str | Environment", method: str = "exact", engine
     solution = solve(spec, method, eng, tie_break=tie_break, time_limit=time_limit, gap=gap)
     if solution.strategy is None:
         return solution, None
-    actual = _actual(spec, env, solution)
+    actual = _actual(spec, env, solution.evaluation, solution.method)
     return solution, _ended(spec, eng.run(solution.strategy, actual.values, actual.name),
                             actual.values)
 
 
 def simulate_strategy_file(spec: Spec, env: "str | Environment", path: str, engine="auto",
                            backend: str = "cudd") -> Run:
-    """Execute a saved strategy (not the solver) in a named or ad-hoc environment."""
+    """Execute a saved strategy (not the solver) in a named or ad-hoc environment, or in the
+    witness of its regret, which an exact evaluation of the file's strategy finds (so that a
+    strategy's certificate can be checked where the evaluation fits)."""
     from symreg.strategy import Controller, execute, read
     file = read(path)
     file.check_world(spec.world)
-    actual = _actual(spec, env, None)
+    solver = _engine(spec, engine, backend)
+    controller = Controller(file, backend)
+    evaluation = solver.evaluate(controller) if wants_witness(spec, env) else None
+    actual = _actual(spec, env, evaluation, file.method)
     controller = Controller(file, backend)
     trail, done, cost = execute(controller, spec.world, actual.values)
-    best = _engine(spec, engine, backend).best_response_cost(actual.values)
+    best = solver.best_response_cost(actual.values)
     stopped = controller.stop_reason is not None and not done
     return _ended(spec, Run(actual.name, tuple(trail), done, cost, best, stopped=stopped),
                   actual.values)

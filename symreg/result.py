@@ -7,8 +7,9 @@ returned (docs/design.md); ``claimed_regret`` is the paper's eq. (19) value, kep
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Callable, Optional
+from collections.abc import Mapping
+from dataclasses import dataclass, field, fields, replace
+from typing import TYPE_CHECKING, Any, Callable, Iterator, Optional
 
 if TYPE_CHECKING:
     from symreg.vocabulary import Strategy
@@ -146,6 +147,65 @@ class Run(Shown):
                 **({"ending": self.ending} if self.ending else {})}
 
 
+class _Unset:
+    """A statistic an engine does not have (not in the JSON), unlike None (in it, as null)."""
+
+    def __repr__(self) -> str:
+        return "UNSET"
+
+
+UNSET: Any = _Unset()
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)   # equal as mappings (Mapping.__eq__)
+class Stats(Mapping):
+    """A solve's statistics, each engine setting those it has (docs/usage.md, "solve --json"):
+    read as a mapping of the set ones, in the order of the fields, which is the JSON's."""
+
+    b_method: Optional[str] = UNSET         # how B(K) was had
+    bdd_nodes: Optional[int] = UNSET        # symbolic: the BDD nodes at the end (search: null)
+    backend: Optional[str] = UNSET          # symbolic: the BDD package (search: null)
+    path_searches: int = UNSET              # search: distance searches
+    tests: int = UNSET                      # search: null-window tests
+    thresholds: int = UNSET                 # search: thresholds tried
+    vertices: int = UNSET                   # search: vertices with a proven bound
+    ties_unbroken: str = UNSET              # search: why it left ties unbroken
+    evaluation: str = UNSET                 # search: how its strategy was valued
+    arena_vertices: int = UNSET             # explicit: the arena's vertices
+    iterations: int = UNSET                 # paper: Algorithm 1's rounds
+    converged: bool = UNSET                 # paper: whether they converged
+    layers: int = UNSET                     # symbolic: value layers (paper: its layers)
+    envelope: bool = UNSET                  # symbolic: whether the envelope bounded them
+    phases: dict[str, float] = UNSET        # seconds per phase, rounded to 0.1 ms
+    strategy_from: str = UNSET              # "worst-case": the certification's strategy
+    fallback: str = UNSET                   # why the symbolic engine answered instead
+
+    def __post_init__(self) -> None:
+        if self.phases is not UNSET:
+            object.__setattr__(self, "phases", {k: round(v, 4) for k, v in self.phases.items()})
+
+    def _set(self) -> Iterator[str]:
+        return (f.name for f in fields(self) if getattr(self, f.name) is not UNSET)
+
+    def __getitem__(self, key: str):
+        if key not in KNOWN_STATS or getattr(self, key) is UNSET:
+            raise KeyError(key)
+        return getattr(self, key)
+
+    def __iter__(self) -> Iterator[str]:
+        return self._set()
+
+    def __len__(self) -> int:
+        return sum(1 for _ in self._set())
+
+    def with_phase(self, name: str, seconds: float) -> "Stats":
+        phases = {} if self.phases is UNSET else self.phases
+        return replace(self, phases={**phases, name: seconds})
+
+
+KNOWN_STATS = frozenset(f.name for f in fields(Stats))
+
+
 @dataclass(kw_only=True)
 class Solution(Shown):
     world: str
@@ -158,7 +218,7 @@ class Solution(Shown):
     claimed_regret: Optional[float] = None
     reason: Optional[str] = None  # why no strategy guarantees the task
     seconds: float = 0.0
-    stats: dict = field(default_factory=dict)
+    stats: Stats = field(default_factory=Stats)
     expected: Optional[ExpectedCost] = None   # where the world gives door probabilities
     certificate: Optional[Certificate] = None  # an anytime solve's (--time-limit, --gap)
 
@@ -210,7 +270,7 @@ class Solution(Shown):
         if self.certificate is not None:
             out.update(self.certificate.to_json())
         out["seconds"] = round(self.seconds, 4)
-        out.update(self.stats)
+        out.update(self.stats.items())
         return out
 
 

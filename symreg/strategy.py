@@ -65,6 +65,9 @@ def model_parts(world: World) -> dict[str, str]:
 PART_NAMES = {"regions": "regions", "start": "start region", "edges": "edges", "doors": "doors",
               "patterns": "successor patterns", "task": "task"}
 EVERYWHERE = "everywhere"   # the objective a file without one was solved for
+CERTIFICATE = {"optimal": bool, "lower_bound": int, "gap": (int, float, type(None)),
+               "stopped": str, "regret_evaluated": bool}
+"""An anytime solve's fields in a file's values (``result.Certificate.to_json``)."""
 
 
 def content_digest(doc: dict) -> str:
@@ -328,8 +331,10 @@ def _cross_references(doc: dict) -> Optional[str]:
         return f"its tie-break {doc['tie_break']!r} is not one a {doc['method']} strategy has"
     values = doc["values"]
     if not all(v is None or type(v) in (int, float) or v in ("inf", "-inf")
-               for v in values.values()):
+               for k, v in values.items() if k not in CERTIFICATE):
         return "its values are not numbers"
+    if not all(isinstance(values[k], CERTIFICATE[k]) for k in values if k in CERTIFICATE):
+        return "its certificate (optimal, lower bound, gap, why it stopped) is malformed"
     return None
 
 

@@ -117,3 +117,17 @@ def test_limits_are_checked():
     for limits in (Limits(seconds=-1), Limits(gap=1.0), Limits(tests=-2)):
         with pytest.raises(SymregError):
             make_engine(spec).solve("exact", None, limits)
+
+
+@pytest.mark.parametrize("engine", ["explicit", "symbolic", "search"])
+def test_a_strategy_files_certificate_can_be_checked(cli, srg_file, tmp_path, engine):
+    """simulate --strategy FILE --env witness values the file's strategy exactly (any engine)
+    and runs it in the world attaining its regret: the printed regret, where it was evaluated."""
+    spec = srg_file(to_srg(to_world(delaunay(7, seed=1))))
+    strategy = tmp_path / "s.json"
+    solved = json.loads(cli("solve", spec, "--tie-break", "none", "--gap", "0.5", "--json",
+                            "-o", strategy).out)
+    run = cli("simulate", spec, "--strategy", strategy, "--env", "witness", "--engine", engine,
+              "--json")
+    assert run.code == 0, run.err
+    assert json.loads(run.out)["regret"] == solved["regret"]

@@ -11,6 +11,9 @@ from pathlib import Path
 
 import pytest
 
+from symreg.engines.base import Limits
+from symreg.language.parser import load, parse
+
 ROOT = Path(__file__).resolve().parent.parent
 TOP = ("docs", "symreg", "tests", "specs", "maps", "grammar", "benchmarks", ".ci")
 PATH = re.compile(r'(?<![\w./-])((?:%s)/[\w./*-]*[\w/*])(?:, "([^"]+)")?'
@@ -163,3 +166,36 @@ def test_language_reference_lists_every_parser_message():
     assert len(pieces) >= 25
     missing = [(line, piece) for line, piece in pieces if piece not in text]
     assert not missing, f"messages not in docs/language.md: {missing}"
+
+
+def documented_json_fields() -> set[str]:
+    text = (ROOT / "docs" / "usage.md").read_text(encoding="utf-8")
+    table = text[text.index("## solve --json"):].split("\n## ")[0]
+    return {name for row in table.splitlines() if row.startswith("| `")
+            for name in re.findall(r"`(\w+)`", row.split(" | ")[0])}
+
+
+def test_every_field_of_solve_json_is_documented():
+    """The JSON of solve is the documented schema: every key the solutions of every engine,
+    method and limit print, and every statistic an engine may set, has its row in
+    docs/usage.md, and no row names a key that does not exist."""
+    from symreg.api import make_engine
+    from symreg.result import KNOWN_STATS
+    from symreg.worlds.ctp import to_world
+    from symreg.worlds.generate import as_spec, delaunay
+    specs = [load(ROOT / "specs" / "motivating.srg"), as_spec(to_world(delaunay(6, seed=0))),
+             parse('region a\nregion b : goal\nstart a\ndoor d : a -> b cost 1\n'
+                   'task "F goal"\n', "trap.srg")]
+    printed = set()
+    for spec in specs:
+        for engine in ("explicit", "symbolic", "search"):
+            solver = make_engine(spec, engine)
+            for method in ("exact", "paper", "optimistic"):
+                if method != "paper" or not spec.world.where_possible:
+                    printed |= set(solver.solve(method).to_json())
+            printed |= set(solver.solve("exact", "none", Limits(tests=3)).to_json())
+    documented = documented_json_fields()
+    assert printed - documented == set(), "printed by solve --json, not in docs/usage.md"
+    assert set(KNOWN_STATS) - documented == set()
+    assert documented - printed - set(KNOWN_STATS) <= {   # printed by worlds not solved here
+        "claim", "stopped", "regret_evaluated", "failure", "expected_cost_reason"}

@@ -19,7 +19,7 @@ from symreg.vocabulary import METHODS, Method, Strategy, TieBreak
 
 if TYPE_CHECKING:
     from symreg.bdd.encoding import Encoding
-    from symreg.result import Run, Solution
+    from symreg.result import Evaluation, Run, Solution
 
 
 @dataclass(frozen=True)
@@ -101,6 +101,10 @@ class Engine(Protocol):
     def alternative(self, solution: "Solution") -> Optional["Solution"]:
         """The worst-case method's solution under the worst-case tie-break, which the pipeline
         weighs against ``solution`` (``pipeline.certify``); None where it costs too much."""
+
+    def evaluate(self, strategy: Strategy) -> Optional["Evaluation"]:
+        """Any strategy's exact evaluation over every world (one read from a file, say); None
+        where it visits more knowledge states than this engine values one by one."""
 
     def run(self, strategy: Strategy, actual: tuple[int, ...], name: str = "") -> "Run":
         """``strategy`` played in the world whose fact values are ``actual``."""

@@ -27,12 +27,11 @@ def least_worst_case(solution: Solution,
     start = time.perf_counter()
     other = alternative(solution)
     seconds = time.perf_counter() - start
-    stats = dict(solution.stats)
-    stats["phases"] = dict(stats.get("phases", {}), worst_case_method=round(seconds, 4))
+    stats = solution.stats.with_phase("worst_case_method", seconds)
     own, ev = solution.evaluation, other and other.evaluation
     if ev is None or not ev.winning or ev.regret != own.regret \
             or ev.worst_case_cost >= own.worst_case_cost:
         return replace(solution, seconds=solution.seconds + seconds, stats=stats)
-    stats["strategy_from"] = "worst-case"
     return replace(solution, evaluation=ev, strategy=other.strategy, expected=other.expected,
-                   seconds=solution.seconds + seconds, stats=stats)
+                   seconds=solution.seconds + seconds,
+                   stats=replace(stats, strategy_from="worst-case"))

@@ -17,7 +17,7 @@ from symreg.pipeline import expected
 from symreg.pipeline.certify import least_worst_case
 from symreg.pipeline.checks import check_limits, check_method, check_tie_break
 from symreg.pipeline.pick import Name, Pick, for_method, pick
-from symreg.result import Certificate, ExpectedCost, Run, Solution
+from symreg.result import Certificate, Evaluation, ExpectedCost, Run, Solution
 from symreg.vocabulary import Strategy
 
 
@@ -97,6 +97,12 @@ class Solver:
     def winnable(self) -> bool:
         return self.engine.winnable
 
+    def evaluate(self, strategy: Strategy) -> Evaluation:
+        """Any strategy's exact evaluation, by this solver's engine, or on BDDs where that
+        engine would visit too many knowledge states."""
+        evaluation = self.engine.evaluate(strategy)
+        return self.built("symbolic").evaluate(strategy) if evaluation is None else evaluation
+
     def run(self, strategy: Strategy, actual: tuple[int, ...], name: str = "") -> Run:
         return self.engine.run(strategy, actual, name)
 
@@ -117,7 +123,8 @@ def _certified(solution: Solution) -> Solution:
 
 
 def _with_fallback(solution: Solution, reason: str) -> Solution:
-    return replace(solution, stats={**solution.stats, "fallback": f"symbolic engine: {reason}"})
+    return replace(solution, stats=replace(solution.stats,
+                                           fallback=f"symbolic engine: {reason}"))
 
 
 def _handed_back(solution: Solution, delegated: Delegated) -> Solution:
@@ -126,10 +133,8 @@ def _handed_back(solution: Solution, delegated: Delegated) -> Solution:
     solution = _with_fallback(solution, delegated.reason)
     if not delegated.seconds:
         return solution
-    stats = dict(solution.stats)
-    stats["phases"] = dict(stats.get("phases", {}),
-                           search_first_try=round(delegated.seconds, 4))
-    return replace(solution, seconds=solution.seconds + delegated.seconds, stats=stats)
+    return replace(solution, seconds=solution.seconds + delegated.seconds,
+                   stats=solution.stats.with_phase("search_first_try", delegated.seconds))
 
 
 def _with_expected_cost(spec: Spec, solution: Solution, limits: Optional[Limits]) -> Solution:

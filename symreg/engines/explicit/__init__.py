@@ -7,13 +7,14 @@ worlds; its cost grows with the number of knowledge sets, so it is not meant to 
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from typing import Optional
 
 from symreg.engines.base import Capabilities, Limits, relation_by_play
 from symreg.vocabulary import DEFAULT_TIE_BREAK, Method, TieBreak
 from symreg.model import Spec
 from symreg.reason import unwinnable_reason
-from symreg.result import Run, Solution
+from symreg.result import Evaluation, Run, Solution, Stats
 from symreg.engines.explicit.arena import Arena, Vertex
 from symreg.engines.explicit.evaluate import BestResponse, best_response_cost, evaluate, simulate
 from symreg.engines.explicit.methods import exact, optimistic, worst_case
@@ -55,7 +56,7 @@ class ExplicitEngine:
         """(``limits`` aside: it solves to the end, ``capabilities.anytime`` is False.)"""
         tie_break = DEFAULT_TIE_BREAK.get(method) if tie_break is None else tie_break
         start = time.perf_counter()
-        stats = {"arena_vertices": len(self.arena.moves)}
+        stats = Stats(arena_vertices=len(self.arena.moves))
         claimed = None
         if not self.winnable:
             return Solution(world=self.world.name, method=method, engine=self.name,
@@ -70,18 +71,21 @@ class ExplicitEngine:
         else:  # paper
             result = algorithm1(self.arena)
             table, claimed = result.table, result.claimed_regret
-            stats.update(iterations=result.iterations, converged=result.converged)
+            stats = replace(stats, iterations=result.iterations, converged=result.converged)
         strategy = TableStrategy(table, self.world, self.spec.automaton)
         evaluation = evaluate(self.arena, self.best, strategy.choose)
         seconds = time.perf_counter() - start + self.build_seconds
-        stats["phases"] = {"arena": round(self.build_seconds, 4),
-                           "solve": round(seconds - self.build_seconds, 4)}
+        stats = replace(stats, phases={"arena": self.build_seconds,
+                                       "solve": seconds - self.build_seconds})
         return Solution(world=self.world.name, method=method, engine=self.name,
                         winnable=True, tie_break=tie_break, evaluation=evaluation,
                         strategy=strategy, claimed_regret=claimed, seconds=seconds, stats=stats)
 
     def alternative(self, solution: Solution) -> Solution:
         return self.solve("worst-case", "worst-case")
+
+    def evaluate(self, strategy) -> Evaluation:
+        return evaluate(self.arena, self.best, strategy.choose)
 
     def run(self, strategy, actual: tuple[int, ...], name: str = "") -> Run:
         return simulate(self.arena, strategy.choose, actual, name)

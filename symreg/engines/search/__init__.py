@@ -20,7 +20,7 @@ from __future__ import annotations
 import resource
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from typing import Callable, Optional
 
@@ -32,7 +32,7 @@ from symreg.model import Spec
 from symreg.pipeline import expected
 from symreg.play import run
 from symreg.reason import unwinnable_reason
-from symreg.result import Certificate, Evaluation, ExpectedCost, Run, Solution
+from symreg.result import Certificate, Evaluation, ExpectedCost, Run, Solution, Stats
 from symreg.vocabulary import DEFAULT_TIE_BREAK, METHODS, Method, Strategy
 from symreg.engines.search.arena import Key, build
 from symreg.engines.search.bounded import bounded_evaluation
@@ -417,22 +417,34 @@ class SearchEngine:
         return choose
 
     def _stats(self, searched: Optional[Searched] = None, chosen: Optional[Chosen] = None,
-               way: Optional[str] = None, phases: Optional[dict] = None) -> dict:
+               way: Optional[str] = None, phases: Optional[dict] = None) -> Stats:
         """The solution's statistics (docs/usage.md), built once from the results."""
         best = self.arena.best
-        stats = {"b_method": "winning-paths" if best.binding else "fact3"
-                 if self.arena.atoms.monotone else "completion-paths", "bdd_nodes": None,
-                 "backend": None, "path_searches": self.arena.dist.searches}
+        stats = Stats(b_method="winning-paths" if best.binding else "fact3"
+                      if self.arena.atoms.monotone else "completion-paths", bdd_nodes=None,
+                      backend=None, path_searches=self.arena.dist.searches)
         if searched is not None:
-            stats.update(tests=searched.tests, thresholds=searched.thresholds,
-                         vertices=searched.vertices)
+            stats = replace(stats, tests=searched.tests, thresholds=searched.thresholds,
+                            vertices=searched.vertices)
         if chosen is not None and chosen.unbroken is not None:
-            stats["ties_unbroken"] = chosen.unbroken
+            stats = replace(stats, ties_unbroken=chosen.unbroken)
         if way is not None:
-            stats["evaluation"] = way
+            stats = replace(stats, evaluation=way)
         if phases is not None:
-            stats["phases"] = {k: round(v, 4) for k, v in phases.items()}
+            stats = replace(stats, phases=phases)
         return stats
+
+    def evaluate(self, strategy) -> Optional[Evaluation]:
+        """Any strategy over the vertices it visits, each once, within the evaluation's
+        budget (None past it)."""
+        world, atoms, nq = self.world, self.arena.atoms, self.arena.graph.nq
+
+        def choose(key: Key) -> int:
+            x, q = divmod(key[0], nq)
+            target = strategy.choose((world.region_names[x], q, atoms.knowledge(*key[1:])))
+            return -1 if target is None else world.region_index[target]
+        plays = visit(self.arena, choose, self.roots, EVALUATION_BUDGET // self.arena.graph.states)
+        return plays.evaluation() if isinstance(plays, Plays) else plays
 
     # ----- execution in one world ---------------------------------------------------------
     def run(self, strategy, actual: tuple[int, ...], name: str = "") -> Run:

@@ -12,7 +12,7 @@ from symreg.vocabulary import DEFAULT_TIE_BREAK, Method, TieBreak
 from symreg.model import Spec
 from symreg.play import run
 from symreg.reason import lost_at_once, unwinnable_reason
-from symreg.result import Evaluation, Run, Solution
+from symreg.result import Evaluation, Run, Solution, Stats
 from symreg.engines.symbolic.arena import SymbolicArena
 from symreg.bdd.backend import Backend
 from symreg.engines.symbolic.best import best_response
@@ -114,7 +114,7 @@ class SymbolicEngine:
         if not self.winnable:
             return Solution(world=self.world.name, method=method, engine=self.name,
                             tie_break=tie_break, winnable=False, reason=self.unwinnable_reason(),
-                            seconds=sum(self.phases.values()), stats=self._stats({}))
+                            seconds=sum(self.phases.values()), stats=self._stats())
         relation, claimed, extra = self._synthesize(method, tie_break)
         t1 = time.perf_counter()
         strategy = SymbolicStrategy(self.enc, relation)
@@ -124,7 +124,7 @@ class SymbolicEngine:
         return Solution(world=self.world.name, method=method, engine=self.name, winnable=True,
                         tie_break=tie_break, evaluation=evaluation, strategy=strategy,
                         claimed_regret=claimed, seconds=sum(phases.values()),
-                        stats=self._stats(dict(extra, phases=phases)))
+                        stats=self._stats(phases=phases, **extra))
 
     def _synthesize(self, method: str, tie_break: Optional[str]) -> tuple:
         """(strategy relation, the paper's claimed regret or None, statistics)."""
@@ -191,13 +191,9 @@ class SymbolicEngine:
                                  progress=self.progress.layer)
         return extract(self.arena, costs, reveal=reveal, moves=moves)
 
-    def _stats(self, extra: dict) -> dict:
-        stats = {"b_method": self.best.method if self.best else None,
-                 "bdd_nodes": self.bdd.reported_nodes(), "backend": self.bdd.name}
-        stats.update(extra)
-        if "phases" in stats:
-            stats["phases"] = {k: round(v, 4) for k, v in stats["phases"].items()}
-        return stats
+    def _stats(self, **extra) -> Stats:
+        return Stats(b_method=self.best.method if self.best else None,
+                     bdd_nodes=self.bdd.reported_nodes(), backend=self.bdd.name, **extra)
 
     def table_strategy(self, moves) -> SymbolicStrategy:
         """A strategy given as moves (region index, stage, knowledge tuple, next region index)
@@ -213,7 +209,13 @@ class SymbolicEngine:
             plan = extract(self.arena, sure, reveal="none")
             return SymbolicStrategy(enc, table | (plan & ~bdd.exist(list(enc.layout.xp), table)))
 
-    def evaluate(self, strategy: SymbolicStrategy) -> Evaluation:
+    def evaluate(self, strategy) -> Evaluation:
+        """Any strategy, on BDDs: one of another encoding (or a table, a controller) is
+        encoded first, on the vertices it visits from the start."""
+        if not isinstance(strategy, SymbolicStrategy) or strategy.encoding is not self.enc:
+            with self.bdd.guard():
+                strategy = SymbolicStrategy(self.enc, relation_by_play(
+                    strategy, self.world, self.dfa, self.enc))
         return evaluate(self, strategy)
 
     def start_vertex(self):
