@@ -20,7 +20,7 @@ from __future__ import annotations
 import resource
 import sys
 import time
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from functools import lru_cache
 from typing import Callable, Optional
 
@@ -29,23 +29,20 @@ from symreg.engines.explicit.methods import optimistic_plan
 from symreg.engines.symbolic import SymbolicEngine
 from symreg.errors import ResourceLimit
 from symreg.model import Spec
-from symreg.pipeline import expected
 from symreg.play import run
 from symreg.reason import unwinnable_reason
-from symreg.result import Certificate, Evaluation, ExpectedCost, Run, Solution, Stats
-from symreg.vocabulary import DEFAULT_TIE_BREAK, METHODS, Method, Strategy
+from symreg.result import Run, Solution, Stats
+from symreg.vocabulary import DEFAULT_TIE_BREAK, METHODS, Method
 from symreg.engines.search.arena import Key, build
 from symreg.engines.search.bounded import bounded_evaluation
-from symreg.engines.search.evaluate import Plays, visit
+from symreg.engines.search.answers import Answers
+from symreg.engines.search.evaluate import EVALUATION_BUDGET, Plays, visit
+from symreg.engines.search.records import Chosen, Evaluated, Searched
 from symreg.engines.search.game import Game, OverBudget
 from symreg.engines.search.rows import INF
 from symreg.engines.search.strategy import SearchStrategy
 from symreg.engines.search.tiebreak import TieBreak
 
-
-EVALUATION_BUDGET = 50_000_000
-"""Vertices times product states the one-by-one evaluation may visit before the symbolic one
-takes over (each new knowledge there may cost a distance over the product graph)."""
 
 PLAN_BUDGET = 50_000
 """The same for the free-space plan, whose new knowledges each cost a whole plan (a distance
@@ -66,42 +63,7 @@ a quarter of the exact search's is less (docs/bench/decisions.md, "The worst-cas
 strategy, certified")."""
 
 
-@dataclass
-class Searched:
-    """The game solved from the start, and its size when the search ended."""
-    game: Game
-    value: float
-    tests: int
-    thresholds: int
-    vertices: int
-    upper: float = INF      # the proven upper bound at the roots when it ended
-
-
-@dataclass
-class Chosen:
-    """The strategy to evaluate: ``choose`` on keys, ``table`` its remembered moves with the
-    sure-edge plan elsewhere (None: the free-space plan). ``score``: the tie-break's, where it
-    broke the ties; ``unbroken``: why it did not. ``plays``: the strategy's vertices where they
-    were found already (``evaluate.visit``; where ties stay unbroken, None: it visits too many
-    for that)."""
-    choose: Callable[[Key], int]
-    table: Optional[dict]
-    score: Optional[float] = None
-    unbroken: Optional[str] = None
-    plays: Plays | Evaluation | None = None
-
-
-@dataclass
-class Evaluated:
-    """The strategy evaluated, and which way (``"search"``, ``"bounded"``, ``"symbolic"``);
-    ``plays``: its vertices, where the way found them."""
-    strategy: Strategy
-    evaluation: Evaluation
-    way: str
-    plays: Optional[Plays] = None
-
-
-class SearchEngine:
+class SearchEngine(Answers):
     name = "search"
     capabilities = Capabilities(methods=tuple(m for m in METHODS if m != "paper"),
                                 where_possible="reversible", zero_cost_tie_break=False,
@@ -252,50 +214,6 @@ class SearchEngine:
         upper = value if limits is None else game.root_upper(self.roots)
         return Searched(game, value, game.tests, len(thresholds) + 1, len(game.lo), upper)
 
-    def _end(self, limits: Limits, start: float, share: float) -> Optional[float]:
-        """When ``share`` of an anytime solve's seconds (counted from before the bounds were
-        built) is over, or None without a time limit."""
-        if limits.seconds is None:
-            return None
-        return start - sum(self.phases.values()) + share * limits.seconds
-
-    def _anytime(self, searched: Searched, start: float, limits: Limits) -> Solution:
-        """The answer of a search stopped before its bounds met: the strategy its proofs make
-        (``Game.choose``: its regret is at most the roots' proven bound), valued exactly where
-        there is time, and what is proven of it (``Certificate``)."""
-        game, lower = searched.game, searched.value
-        t0 = time.perf_counter()
-        chosen, evaluation, plays, way = None, None, None, "bound"
-        if searched.upper < INF:
-            chosen = Chosen(game.choose, game.move)
-            deadline = self._end(limits, start, 1.0)
-            with self.progress.phase("exact evaluation"):
-                plays = visit(self.arena, chosen.choose, self.roots,
-                              EVALUATION_BUDGET // self.arena.graph.states, deadline)
-                if isinstance(plays, Plays):
-                    evaluation = plays.evaluation(deadline)
-            if evaluation is None:
-                evaluation, plays = Evaluation(True, int(searched.upper), None, None, None), None
-            else:
-                way = "search"
-        t1 = time.perf_counter()
-        phases = dict(self.phases, synthesis=t0 - start, evaluation=t1 - t0)
-        stats = self._stats(searched, chosen, way, phases)
-        if evaluation is None:
-            return Solution(world=self.world.name, method="exact", engine=self.name,
-                            winnable=True, tie_break="none", seconds=sum(phases.values()),
-                            reason="no strategy was proven within the limits", stats=stats,
-                            certificate=Certificate(int(lower), None, game.stopped))
-        if not lower <= evaluation.regret <= searched.upper:
-            raise AssertionError(f"the stopped search's bounds [{lower}, {searched.upper}] "
-                                 f"but its strategy's regret {evaluation.regret}")
-        certificate = Certificate(int(lower), evaluation.regret, game.stopped, way != "bound")
-        return Solution(world=self.world.name, method="exact", engine=self.name, winnable=True,
-                        tie_break="none", evaluation=evaluation,
-                        strategy=SearchStrategy(self.arena, chosen.choose, chosen.table),
-                        expected=self._expected(plays), seconds=sum(phases.values()),
-                        stats=stats, certificate=certificate)
-
     def _choose(self, searched: Optional[Searched], tie_break: Optional[str]) -> Chosen:
         """The free-space plan (no search), the search's own strategy, or the tie-broken one."""
         if searched is None:
@@ -387,17 +305,6 @@ class SearchEngine:
                                       for key, t in sorted(game.move.items()))
         return Evaluated(strategy, sym.evaluate(strategy), "symbolic")
 
-    def _expected(self, plays: Optional[Plays]) -> Optional[ExpectedCost]:
-        """The expected cost on the vertices the evaluation found, where the world has one and
-        they were found: the walk over named vertices (``expected.py``, for every engine)
-        would find them again, slower."""
-        world = self.world
-        if plays is None or not expected.applies(world) or expected.unknown_chance(world):
-            return None
-        start = time.perf_counter()
-        value = plays.expected([d.p_closed for d in world.doors])
-        return ExpectedCost(value, None, time.perf_counter() - start)
-
     def _free_space_plan(self):
         """The optimistic method: the explicit engine's canonical plan in T_opt(K), per K; in
         a door world T_opt(K) depends only on the doors K knows closed, so one plan serves
@@ -433,18 +340,6 @@ class SearchEngine:
         if phases is not None:
             stats = replace(stats, phases=phases)
         return stats
-
-    def evaluate(self, strategy) -> Optional[Evaluation]:
-        """Any strategy over the vertices it visits, each once, within the evaluation's
-        budget (None past it)."""
-        world, atoms, nq = self.world, self.arena.atoms, self.arena.graph.nq
-
-        def choose(key: Key) -> int:
-            x, q = divmod(key[0], nq)
-            target = strategy.choose((world.region_names[x], q, atoms.knowledge(*key[1:])))
-            return -1 if target is None else world.region_index[target]
-        plays = visit(self.arena, choose, self.roots, EVALUATION_BUDGET // self.arena.graph.states)
-        return plays.evaluation() if isinstance(plays, Plays) else plays
 
     # ----- execution in one world ---------------------------------------------------------
     def run(self, strategy, actual: tuple[int, ...], name: str = "") -> Run:

@@ -18,6 +18,9 @@ from symreg.result import Evaluation, Witness
 from symreg.engines.search.arena import Arena, Key
 
 CHECK_EVERY = 1 << 10   # vertices between looks at a deadline
+EVALUATION_BUDGET = 50_000_000
+"""Vertices times product states the one-by-one evaluation may visit before the symbolic one
+takes over (each new knowledge there may cost a distance over the product graph)."""
 
 
 @dataclass

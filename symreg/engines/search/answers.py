@@ -1,0 +1,87 @@
+"""What the search engine answers besides its exact solve: the anytime answer of a search
+stopped at its limits (docs/design.md, "Anytime answers: certified regret and a proven lower
+bound"), the exact evaluation of any strategy, and the expected cost on the vertices an
+evaluation found. A mixin of ``SearchEngine``, whose state it reads."""
+
+from __future__ import annotations
+
+import time
+from typing import Optional
+
+from symreg.engines.base import Limits
+from symreg.engines.search.arena import Key
+from symreg.engines.search.evaluate import EVALUATION_BUDGET, Plays, visit
+from symreg.engines.search.records import Chosen, Searched
+from symreg.engines.search.rows import INF
+from symreg.engines.search.strategy import SearchStrategy
+from symreg.pipeline import expected
+from symreg.result import Certificate, Evaluation, ExpectedCost, Solution
+
+class Answers:
+    def _end(self, limits: Limits, start: float, share: float) -> Optional[float]:
+        """When ``share`` of an anytime solve's seconds (counted from before the bounds were
+        built) is over, or None without a time limit."""
+        if limits.seconds is None:
+            return None
+        return start - sum(self.phases.values()) + share * limits.seconds
+
+    def _anytime(self, searched: Searched, start: float, limits: Limits) -> Solution:
+        """The answer of a search stopped before its bounds met: the strategy its proofs make
+        (``Game.choose``: its regret is at most the roots' proven bound), valued exactly where
+        there is time, and what is proven of it (``Certificate``)."""
+        game, lower = searched.game, searched.value
+        t0 = time.perf_counter()
+        chosen, evaluation, plays, way = None, None, None, "bound"
+        if searched.upper < INF:
+            chosen = Chosen(game.choose, game.move)
+            deadline = self._end(limits, start, 1.0)
+            with self.progress.phase("exact evaluation"):
+                plays = visit(self.arena, chosen.choose, self.roots,
+                              EVALUATION_BUDGET // self.arena.graph.states, deadline)
+                if isinstance(plays, Plays):
+                    evaluation = plays.evaluation(deadline)
+            if evaluation is None:
+                evaluation, plays = Evaluation(True, int(searched.upper), None, None, None), None
+            else:
+                way = "search"
+        t1 = time.perf_counter()
+        phases = dict(self.phases, synthesis=t0 - start, evaluation=t1 - t0)
+        stats = self._stats(searched, chosen, way, phases)
+        if evaluation is None:
+            return Solution(world=self.world.name, method="exact", engine=self.name,
+                            winnable=True, tie_break="none", seconds=sum(phases.values()),
+                            reason="no strategy was proven within the limits", stats=stats,
+                            certificate=Certificate(int(lower), None, game.stopped))
+        if not lower <= evaluation.regret <= searched.upper:
+            raise AssertionError(f"the stopped search's bounds [{lower}, {searched.upper}] "
+                                 f"but its strategy's regret {evaluation.regret}")
+        certificate = Certificate(int(lower), evaluation.regret, game.stopped, way != "bound")
+        return Solution(world=self.world.name, method="exact", engine=self.name, winnable=True,
+                        tie_break="none", evaluation=evaluation,
+                        strategy=SearchStrategy(self.arena, chosen.choose, chosen.table),
+                        expected=self._expected(plays), seconds=sum(phases.values()),
+                        stats=stats, certificate=certificate)
+
+    def _expected(self, plays: Optional[Plays]) -> Optional[ExpectedCost]:
+        """The expected cost on the vertices the evaluation found, where the world has one and
+        they were found: the walk over named vertices (``expected.py``, for every engine)
+        would find them again, slower."""
+        world = self.world
+        if plays is None or not expected.applies(world) or expected.unknown_chance(world):
+            return None
+        start = time.perf_counter()
+        value = plays.expected([d.p_closed for d in world.doors])
+        return ExpectedCost(value, None, time.perf_counter() - start)
+
+    def evaluate(self, strategy) -> Optional[Evaluation]:
+        """Any strategy over the vertices it visits, each once, within the evaluation's
+        budget (None past it)."""
+        world, atoms, nq = self.world, self.arena.atoms, self.arena.graph.nq
+
+        def choose(key: Key) -> int:
+            x, q = divmod(key[0], nq)
+            target = strategy.choose((world.region_names[x], q, atoms.knowledge(*key[1:])))
+            return -1 if target is None else world.region_index[target]
+        plays = visit(self.arena, choose, self.roots, EVALUATION_BUDGET // self.arena.graph.states)
+        return plays.evaluation() if isinstance(plays, Plays) else plays
+
