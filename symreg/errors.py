@@ -19,8 +19,8 @@ class SpecError(SymregError):
         self.source_line = source_line
         super().__init__(self.render())
 
-    def render(self, severity: str = "error") -> str:
-        text = f"{self.path}:{self.line}:{self.column}: {severity}: {self.message}"
+    def render(self) -> str:
+        text = f"{self.path}:{self.line}:{self.column}: error: {self.message}"
         if self.source_line:
             # one character per column (tabs and unprintable ones shown as one), and a window
             # of at most 120 columns around the spot on very long lines

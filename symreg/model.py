@@ -8,7 +8,7 @@ is a partial assignment of the facts: a tuple with one entry per fact, ``None`` 
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import TYPE_CHECKING, Iterable, Iterator, Optional
 
@@ -16,7 +16,6 @@ from symreg.errors import ModelError
 
 if TYPE_CHECKING:
     from symreg.automaton import TaskAutomaton
-    from symreg.errors import SpecError
 
 Knowledge = tuple[Optional[int], ...]
 """One entry per fact of ``World.facts``: the value's index in the fact's domain, or None."""
@@ -261,17 +260,15 @@ def compatible(a: Knowledge, b: Knowledge) -> bool:
 
 @dataclass
 class Spec:
-    """A parsed world with its task automaton and the warnings found on the way."""
+    """A parsed world with its task automaton, and the file it came from."""
 
     world: World
     automaton: "TaskAutomaton"
     path: str
-    warnings: list["SpecError"] = field(default_factory=list)
 
     def where_possible(self) -> "Spec":
         """This spec with its task owed only where possible (``--where-possible``)."""
-        return Spec(replace(self.world, where_possible=True), self.automaton, self.path,
-                    self.warnings)
+        return Spec(replace(self.world, where_possible=True), self.automaton, self.path)
 
     def summary(self) -> dict:
         """Sizes of the world and its task (``symreg check``)."""

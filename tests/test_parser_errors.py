@@ -321,9 +321,9 @@ def test_unused_proposition_is_an_error(srg_file, cli):
         assert "Traceback" not in run.err
 
 
-def test_used_propositions_no_warning():
-    assert parse('region a : fire\nregion b : water\nstart a\ntask "F fire & F water"\n'
-                 ).warnings == []
+def test_used_propositions_are_no_error():
+    spec = parse('region a : fire\nregion b : water\nstart a\ntask "F fire & F water"\n')
+    assert set(spec.automaton.aps) == {"fire", "water"}
 
 
 # ----- environments -------------------------------------------------------------------------
@@ -441,4 +441,7 @@ def test_check_reports_every_file(srg_file, cli):
     assert run.code == 2
     assert [(r["spec"], "error" in r) for r in json.loads(run.out)] == [(str(good), False),
                                                                        (str(bad), True)]
+    alone = cli("check", "--json", bad)        # one file that fails: its object all the same
+    assert alone.code == 2 and json.loads(alone.out)["spec"] == str(bad)
+    assert json.loads(alone.out)["error"].startswith(f"{bad}:2:7: error:")
     assert cli("check", good, good).code == 0

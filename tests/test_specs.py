@@ -34,7 +34,6 @@ def test_spec_checks(cli, path):
 def test_firefighting_shape():
     spec = load(FIREFIGHTING)
     w = spec.world
-    assert spec.warnings == []
     assert w.task == "(!fire U extinguisher) & F fire" and w.start == "base"
     names = set(w.region_names)
     assert {"base", "square1", "square2", "square3", "square4", "park1", "park2", "park3",
@@ -160,8 +159,11 @@ def test_set_default_and_its_errors(cli, tmp_path):
         assert result.code == 2 and words in result.err and result.err.count("\n") == 1, result
     saved = tmp_path / "s.json"
     assert cli("solve", FIREFIGHTING, "-o", saved, "--quiet").code == 0
-    from_file = cli("simulate", FIREFIGHTING, "--env", "witness", "--strategy", saved, "--quiet")
-    assert from_file.code == 2 and "without --strategy" in from_file.err
+    from_file = cli("simulate", FIREFIGHTING, "--env", "witness", "--strategy", saved, "--quiet",
+                    "--json")     # the file's strategy valued again: its witness, its regret
+    solved = cli("solve", FIREFIGHTING, "--json", "--quiet")
+    assert from_file.code == 0
+    assert json.loads(from_file.out)["regret"] == json.loads(solved.out)["regret"]
     from_file = cli("simulate", FIREFIGHTING, "--set", "door_b3_square2=open", "--default",
                     "closed", "--strategy", saved, "--quiet")
     assert from_file.code == 0 and "door_b3_square2=open,others closed" in from_file.out

@@ -11,13 +11,14 @@ from symreg.cli.common import EXIT_ERROR, EXIT_OK, load_spec
 
 
 def check_command(args) -> int:
-    """Every file is checked and reported: its summary, or its error on stderr."""
+    """Every file is checked and reported: its summary, or its error on stderr (with --json,
+    also as the file's object, one file's too)."""
     results, failed = [], False
     for path in args.specs:
         try:
             results.append({"spec": path, **load_spec(path).summary()})
         except SymregError as error:
-            if len(args.specs) == 1:
+            if len(args.specs) == 1 and not args.json:
                 raise
             print(error, file=sys.stderr)
             results.append({"spec": path, "error": str(error)})

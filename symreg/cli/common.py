@@ -1,4 +1,4 @@
-"""What the commands share: their exit codes, a spec read with its warnings shown, the engine
+"""What the commands share: their exit codes, a spec read (its task where possible if asked), the engine
 the options ask for, and text written to a file or to stdout."""
 
 from __future__ import annotations
@@ -16,8 +16,6 @@ EXIT_OK, EXIT_UNWINNABLE, EXIT_ERROR, EXIT_INTERNAL = 0, 1, 2, 3
 def load_spec(path: str, args=None):
     """The spec at ``path``; with ``--where-possible`` in ``args``, its task so."""
     spec = load(path)
-    for warning in spec.warnings:
-        print(warning.render("warning"), file=sys.stderr)
     return spec.where_possible() if getattr(args, "where_possible", False) else spec
 
 

@@ -71,7 +71,7 @@ class _Checker:
         world = World(str(name.name) if name else default_name, tuple(regions.values()), start,
                       tuple(edges.values()), world_doors, tuple(patterns.values()),
                       str(task.formula)[1:-1], environments, where_possible=task.where_possible)
-        return Spec(world, automaton, self.source.path, [])
+        return Spec(world, automaton, self.source.path)
 
     def of(self, kind: type) -> list:
         return [s for s in self.statements if isinstance(s, kind)]
