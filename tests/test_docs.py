@@ -199,3 +199,14 @@ def test_every_field_of_solve_json_is_documented():
     assert set(KNOWN_STATS) - documented == set()
     assert documented - printed - set(KNOWN_STATS) <= {   # printed by worlds not solved here
         "claim", "stopped", "regret_evaluated", "failure", "expected_cost_reason"}
+
+
+def test_the_solve_reference_lists_every_option_of_solve():
+    """docs/usage.md's table of solve's options names each option `symreg solve` takes."""
+    from symreg.cli.arguments import parser
+    sub = next(a for a in parser()._actions if a.dest == "==SUPPRESS==" or a.choices)
+    solve = sub.choices["solve"]
+    flags = {s for a in solve._actions for s in a.option_strings if s.startswith("--")}
+    text = (ROOT / "docs" / "usage.md").read_text(encoding="utf-8")
+    section = text[text.index("### solve"):text.index("### simulate")]
+    assert {f for f in flags - {"--help"} if f"`{f}" not in section} == set()
