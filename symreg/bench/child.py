@@ -19,6 +19,7 @@ RESULT_MARK = "SYMREG-BENCH-RESULT "
 def child_run(params: dict) -> dict:
     """Generate, solve, measure, in this process."""
     from symreg.api import make_engine
+    from symreg.engines.base import Limits
     from symreg.worlds.generate import as_spec, generate, scale_costs
 
     row: dict = {}
@@ -32,7 +33,8 @@ def child_run(params: dict) -> dict:
         t1 = time.perf_counter()
         engine = make_engine(spec, params["engine"],
                              params["backend"] if params["backend"] != "-" else "cudd")
-        solution = engine.solve(params["method"], params.get("tie_break"))
+        solution = engine.solve(params["method"], params.get("tie_break"),
+                                Limits(params.get("anytime"), params.get("gap_asked")))
         stats = solution.stats
         phases = stats.get("phases", {})
         ev = solution.evaluation
@@ -41,13 +43,20 @@ def child_run(params: dict) -> dict:
                    b_method=stats.get("b_method"), ties=solution.tie_break,
                    arena_vertices=stats.get("arena_vertices"),
                    winnable=solution.winnable, regret=ev.regret if ev else None,
-                   generate_seconds=t1 - t0)
+                   generate_seconds=t1 - t0, **_anytime(solution))
     except MemoryError:
         row.update(status="memory", error="MemoryError")
     except Exception as error:  # reported as a row, not raised: the benchmark goes on
         row.update(status="error", error=f"{type(error).__name__}: {error}"[:300])
     row["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # KiB on Linux
     return row
+
+
+def _anytime(solution) -> dict:
+    """What an anytime solve proved, and the strategy's expected cost where there is one."""
+    c, e = solution.certificate, solution.expected
+    return {"lower_bound": c and c.lower, "gap": c and c.gap, "optimal": c and c.optimal,
+            "expected_cost": e and e.value}
 
 
 def _preload(params: dict) -> None:

@@ -13,10 +13,13 @@ from symreg.runtime.files import write_atomic
 from symreg.bench.sweep import RUN_KEY
 
 COLUMNS = ("family", "size", "doors", "scale", "seed", "engine", "backend", "method", "tie_break",
-           "where_possible", "status", "time_limit", "seconds", "wall_seconds", "peak_rss_mb", "bdd_nodes",
-           "layers", "b_method", "ties", "regret", "winnable", "arena_vertices", "load_avg", "error")
-INTS = ("size", "doors", "scale", "seed", "bdd_nodes", "layers", "regret", "arena_vertices")
-FLOATS = ("seconds", "wall_seconds", "peak_rss_mb", "time_limit", "load_avg")
+           "where_possible", "anytime", "status", "time_limit", "seconds", "wall_seconds",
+           "peak_rss_mb", "bdd_nodes", "layers", "b_method", "ties", "regret", "lower_bound", "gap",
+           "optimal", "expected_cost", "winnable", "arena_vertices", "load_avg", "error")
+INTS = ("size", "doors", "scale", "seed", "bdd_nodes", "layers", "regret", "lower_bound",
+        "arena_vertices")
+FLOATS = ("seconds", "wall_seconds", "peak_rss_mb", "time_limit", "load_avg", "anytime", "gap",
+          "expected_cost")
 
 
 def columns(rows: Iterable[dict]) -> list[str]:
@@ -72,13 +75,14 @@ def read_csv(paths: Iterable[str | Path]) -> list[dict]:
                     row[k] = _number(int, v, where, k) if k != "size" or v.isdigit() else v
                 elif k in FLOATS or k.startswith("phase_"):
                     row[k] = _number(float, v, where, k)
-                elif k in ("winnable", "where_possible"):
+                elif k in ("winnable", "where_possible", "optimal"):
                     row[k] = v == "True"
                 else:
                     row[k] = v
             row.setdefault("scale", 1)  # CSVs from before cost scales
             row.setdefault("tie_break", None)  # and before the tie-break
             row.setdefault("where_possible", False)  # and before tasks where possible
+            row.setdefault("anytime", None)  # and before anytime answers
             if not set(RUN_KEY) | {"status"} <= row.keys():
                 raise SymregError(f"{path} is not a CSV written by symreg bench")
             key = tuple(row[k] for k in RUN_KEY)

@@ -10,7 +10,7 @@ from typing import Optional
 from symreg.bench.results import columns
 
 GROUP = ("family", "size", "doors", "scale", "engine", "backend", "method", "tie_break",
-         "where_possible")
+         "where_possible", "anytime")
 
 
 def summarize(rows: list[dict]) -> list[dict]:
@@ -54,6 +54,8 @@ def summarize(rows: list[dict]) -> list[dict]:
         s["regret_of"] = {r["seed"]: r.get("regret") if r["status"] == "ok" else None
                           for r in runs}
         s["regrets"] = [s["regret_of"][seed] for seed in sorted(s["regret_of"])]
+        gaps = [r["gap"] for r in ok if r.get("gap") is not None]
+        s["median_gap"] = median(gaps) if gaps else None
         out.append(s)
     return out
 
@@ -132,8 +134,11 @@ def _same_regrets(summaries: list[dict]) -> str:
 
 
 def _method(s: dict) -> str:
-    """The method, with the tie-breaks its runs applied (none in CSVs from before them)."""
-    return s["method"] + (f", ties {s['ties']}" if s.get("ties") else "")
+    """The method, with the tie-breaks its runs applied (none in CSVs from before them) and an
+    anytime limit with the median gap it proved."""
+    anytime = (f", {s['anytime']:g} s: median gap {_fmt(s['median_gap'] and 100 * s['median_gap'], '.1f')} %"
+               if s.get("anytime") else "")
+    return s["method"] + (f", ties {s['ties']}" if s.get("ties") else "") + anytime
 
 
 def _engine_name(s: dict) -> str:

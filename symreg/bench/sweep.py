@@ -10,7 +10,7 @@ from symreg.worlds.generate import FAMILIES, capacity
 
 # What names one run: a row of the CSV is keyed by these.
 RUN_KEY = ("family", "size", "doors", "scale", "seed", "engine", "backend", "method",
-           "tie_break", "where_possible")
+           "tie_break", "where_possible", "anytime")
 
 
 @dataclass
@@ -28,6 +28,8 @@ class BenchConfig:
     scales: list[int] = field(default_factory=lambda: [1])   # every cost multiplied by each
     tie_break: Optional[str] = None   # as asked (None: the default); a row's "ties" as applied
     where_possible: bool = False   # owe every world's task only where possible
+    anytime: Optional[float] = None   # the exact method's --time-limit (seconds), if any
+    gap: Optional[float] = None       # and its --gap
 
     def runs(self) -> list[dict]:
         """The configurations, in run order (seeds innermost): door counts that do not fit a
@@ -60,5 +62,6 @@ class BenchConfig:
                                          "scale": scale, "seed": seed, "engine": engine,
                                          "backend": backend, "method": method,
                                          "tie_break": self.tie_break,
-                                         "where_possible": self.where_possible})
+                                         "where_possible": self.where_possible,
+                                         "anytime": self.anytime, "gap_asked": self.gap})
         return runs

@@ -228,6 +228,11 @@ def _bench(sub) -> None:
                    help="kill a run whose resident memory exceeds this")
     p.add_argument("--where-possible", action="store_true",
                    help="owe each world's task only where possible (delaunay worlds always do)")
+    p.add_argument("--time-limit", type=_positive, metavar="S",
+                   help="an anytime answer of the exact method after S seconds per run (its "
+                        "lower bound and gap in the CSV); keep --timeout above it")
+    p.add_argument("--gap", type=_gap, metavar="G",
+                   help="an anytime answer once (regret - lower bound) / regret <= G")
     add_output(p, "-o", "--output", metavar="FILE", companion=".md",
                help="write the runs as CSV here and the table next to it (.md)")
     add_output(p, "--plot", metavar="PNG", suffixes=(".png",),

@@ -19,7 +19,7 @@ def bench_command(args) -> int:
         config = BenchConfig(args.family, args.sizes, args.doors, args.seeds, args.engines,
                              args.backends, args.methods, args.timeout, args.max_memory,
                              args.paired, args.cost_scales, args.tie_break,
-                             args.where_possible)
+                             args.where_possible, args.time_limit, args.gap)
         if not config.runs():
             raise SymregError("no configuration to run: every door count exceeds what its "
                               "size can hold")
