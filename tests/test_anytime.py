@@ -131,3 +131,16 @@ def test_a_strategy_files_certificate_can_be_checked(cli, srg_file, tmp_path, en
               "--json")
     assert run.code == 0, run.err
     assert json.loads(run.out)["regret"] == solved["regret"]
+
+
+def test_the_page_of_an_anytime_strategy_says_it_is_not_proven_least(cli, srg_file, tmp_path):
+    from symreg.outputs.view import page_data
+    from symreg.strategy import read
+    spec_path = srg_file(to_srg(to_world(delaunay(7, seed=1))))
+    strategy, page = tmp_path / "s.json", tmp_path / "s.html"
+    answer = json.loads(cli("solve", spec_path, "--tie-break", "none", "--gap", "0.5",
+                            "--json", "-o", strategy).out)
+    assert cli("view", strategy, "--spec", spec_path, "-o", page).code == 0
+    values = page_data(parse(spec_path.read_text(), str(spec_path)), read(strategy))["values"]
+    assert (values["optimal"], values["lower_bound"]) == (answer["optimal"], answer["lower_bound"])
+    assert "not proven least" in page.read_text()
