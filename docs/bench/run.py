@@ -6,6 +6,8 @@ page's generated block from the CSVs in docs/bench/current/.
     python docs/bench/run.py --tables           # no run: the tables from the CSVs already there
     python docs/bench/run.py --before /tmp/old/bin/python --only city6   # the same rows with
                                                 # another tree's symreg, for the column beside
+    python docs/bench/run.py --only ctp-anytime # the anytime rows (--time-limit 60): their own
+                                                # table (--before runs them without the limit)
 
 Each CSV's commit, machine and date go to docs/bench/current/meta.json, so a table built from
 runs of several days says which row was measured where. Run it from the repository's root in an
@@ -49,9 +51,24 @@ class Row:
     args: tuple[str, ...]
     scales: tuple[int, ...] = SCALES
 
+    def before(self) -> tuple[str, ...]:
+        """The arguments for the tree at ``BEFORE``, which has no anytime answer: the same
+        runs to the end (or the timeout)."""
+        args, out = list(self.args), []
+        while args:
+            a = args.pop(0)
+            if a == "--time-limit":
+                args.pop(0)
+            elif a != "optimistic":
+                out.append(a)
+        return tuple(out)
+
 
 def row(name: str, command: str, scales: tuple[int, ...] = SCALES) -> Row:
     return Row(name, tuple(command.split()), scales)
+
+
+ANYTIME = "--time-limit 60 --timeout 150 --engines auto --methods exact optimistic"
 
 
 ROWS = (
@@ -82,10 +99,14 @@ ROWS = (
     row("maps-where-possible", "--family movingai --paired --sizes den101d maze-32-32-2 "
                                "maze-32-32-4 room-64-64-16 room-64-64-8 --doors 8 50 23 31 82 "
                                "--where-possible --engines auto --timeout 120", scales=(1,)),
+    row("ctp-anytime", "--family delaunay --sizes 10 12 20 50 100 --doors 100 --seeds 0 1 2 "
+                       + ANYTIME, scales=(1,)),
+    row("maps-anytime", "--family movingai --paired --sizes room-64-64-16 room-64-64-8 "
+                        "--doors 31 82 --where-possible " + ANYTIME, scales=(1,)),
 )
-BEFORE = "ad63ced"
-"""The commit of the column beside (``--before``): the last before the ways to the goal kept for
-d_opt at the start and the worst-case method's strategy under the default tie-break."""
+BEFORE = "d17ddd5"
+"""The commit of the column beside (``--before``): the last before the pipeline and the anytime
+answers."""
 
 
 def csv_path(name: str, scale: int, before: bool = False) -> Path:
@@ -120,7 +141,8 @@ def run(rows: list[Row], scales: tuple[int, ...], python: str | None = None) -> 
     for r in rows:
         for scale in (s for s in scales if s in r.scales):
             out = csv_path(r.name, scale, before=python is not None)
-            command = [python or sys.executable, "-m", "symreg", "bench", *r.args,
+            command = [python or sys.executable, "-m", "symreg", "bench",
+                       *(r.before() if python else r.args),
                        "--cost-scales", str(scale), *LIMITS, "-o", str(out)]
             print("$ symreg bench", *command[4:], file=sys.stderr, flush=True)
             # (another tree's symreg: not from this root, which ``-m`` would put first)
@@ -183,10 +205,13 @@ def tables(meta: dict) -> str:
                     continue
                 for run_ in read_csv([path]):
                     run_["_where"] = json.dumps(meta.get(path.name, {}), sort_keys=True)
+                    run_["_row"] = r.name
                     if before:
                         run_["engine"] = "before-" + run_["engine"]
                     runs.append(run_)
     worlds: dict[tuple, dict] = {}
+    anytime = [r for r in runs if r.get("anytime") or r["_row"] in ANYTIME_ROWS]
+    runs = [r for r in runs if r not in anytime]
     for r in runs:
         key = (r["family"], r["size"], r["doors"], r.get("where_possible", False))
         worlds.setdefault(key, {}).setdefault((r["engine"], r["scale"]), []).append(r)
@@ -215,12 +240,56 @@ def tables(meta: dict) -> str:
                      + " | ".join(cells_x1)
                      + f" | {seconds(cells.get(('before-auto', 1), []), worst=True)}"
                      + f" | {x10} | {regrets or '-'} | {notes} |")
-    lines.append("")
+    lines += ["", *anytime_table(anytime, stamps, measured), ""]
     for i, stamp in enumerate(stamps, 1):
         w = json.loads(stamp)
         lines.append(f"{i}. commit {w.get('commit', '?')}, {w.get('machine', '?')}, "
                      f"{w.get('date', '?')}{'; ' + w['note'] if w.get('note') else ''}.")
     return "\n".join(lines)
+
+
+ANYTIME_ROWS = ("ctp-anytime", "maps-anytime")
+
+
+def anytime_table(runs: list[dict], stamps: list[str], measured: dict) -> list[str]:
+    """The anytime rows: per world, what 60 s gave per seed (the regret proven at most U, the
+    least regret proven at least L), the median gap, the expected cost of the strategy beside
+    the optimistic traveller's (the CTP literature's baseline), and the exact solve at
+    ``BEFORE`` (no anytime answer there: its seconds, or the timeout)."""
+    if not runs:
+        return []
+    by: dict[tuple, dict] = {}
+    for r in runs:
+        key = (r["family"], r["size"], r["doors"], r.get("where_possible", False))
+        engine = ("before " if r["engine"].startswith("before-") else "") + r["method"]
+        by.setdefault(key, {}).setdefault(engine, []).append(r)
+        measured.setdefault(key, set()).add(r["_where"])
+        if r["_where"] not in stamps:
+            stamps.append(r["_where"])
+    lines = ["| world | seeds | regret <= U, least >= L, per seed (60 s) | median gap | "
+             "expected cost: this, optimistic traveller (medians) | exact at " + BEFORE +
+             " | measured |", "|---|---|---|---:|---|---:|---|"]
+    for key, cells in by.items():
+        exact = sorted(cells.get("exact", []), key=lambda r: r["seed"])
+        per_seed = " · ".join(
+            f"{r['regret']}, {r['lower_bound']}" if r["status"] == "ok" and r.get("regret")
+            is not None else (f"none, {r['lower_bound']}" if r["status"] == "ok"
+                              else r["status"]) for r in exact)
+        gaps = [r["gap"] for r in exact if r["status"] == "ok" and r.get("gap") is not None]
+        costs = [_median([r.get("expected_cost") for r in cells.get(m, [])])
+                 for m in ("exact", "optimistic")]
+        notes = ", ".join(str(stamps.index(w) + 1) for w in sorted(measured[key]))
+        name = world_name(*key[:3]) + (", where possible" if key[3] else "")
+        lines.append(f"| {name} | {spans([r['seed'] for r in exact])} | {per_seed or '-'} | "
+                     f"{f'{100 * median(gaps):.1f} %' if gaps else '-'} | "
+                     f"{', '.join('-' if c is None else f'{c:.1f}' for c in costs)} | "
+                     f"{seconds(cells.get('before exact', []), worst=True)} | {notes} |")
+    return lines
+
+
+def _median(values: list) -> float | None:
+    values = [v for v in values if v is not None]
+    return median(values) if values else None
 
 
 def rewrite_page(meta: dict) -> None:
