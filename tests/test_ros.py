@@ -79,10 +79,11 @@ def test_labels_in_metres_land_where_a_person_points(tmp_path, cli):
     kitchen = next(x for x in world.regions if "kitchen" in x.labels)
     start = next(x for x in world.regions if x.name == world.start)
     assert kitchen.at[0] > 40 > start.at[0]                 # columns: right and left room
-    # the cost is the way between the anchors in centimetres: the two anchors are 40 cells
+    # the cost is the way between the anchors in centimetres: the two anchors (the rooms'
+    # centroids, the furniture pulling the right one a cell to the left) are 39-40 cells
     # (2 m) apart on one row through the doorway, give or take a diagonal
     cost = next(e.cost for e in world.edges)
-    assert 200 <= cost <= 200 + 4 * (math.sqrt(2) - 1) * 5 + 1
+    assert 195 <= cost <= 200 + 4 * (math.sqrt(2) - 1) * 5 + 1
     assert cli("check", out).code == 0
     r = cli("solve", out, "--quiet")
     assert r.code in (0, 1), r.err

@@ -47,6 +47,7 @@ from collections import deque
 from dataclasses import dataclass, field
 
 from symreg.errors import SpecError, SymregError
+from symreg.runtime.progress import SILENT, Progress
 
 PASSABLE, BLOCKED = ".GS", "@OTW"
 MEASURES = ("runs", "discs", "watershed")
@@ -75,6 +76,12 @@ class Grid:
     def free(self, cell: Cell) -> bool:
         r, c = cell
         return 0 <= r < self.height and 0 <= c < self.width and self.rows[r][c] in PASSABLE
+
+    def free_array(self):
+        """The free cells as a boolean numpy array (for the measures that work on images)."""
+        import numpy as np
+
+        return np.array([[ch in PASSABLE for ch in row] for row in self.rows], dtype=bool)
 
     def free_cells(self) -> list[Cell]:
         """Row-major."""
@@ -127,7 +134,7 @@ def narrow_by_discs(grid: Grid, width: float, min_room: int = 0) -> dict[Cell, i
     of their own (a pocket between furniture) is dropped: its cells are narrow."""
     import numpy as np
 
-    free = np.array([[ch in PASSABLE for ch in row] for row in grid.rows], dtype=bool)
+    free = grid.free_array()
     radius = (width + 1) / 2
     reach = math.floor(radius)
     seeds = _clearance(free, reach + 1) > radius
@@ -192,26 +199,29 @@ def _clearance(free, cap: int):
     return np.minimum(np.sqrt(best), cap)
 
 
-def narrow_by_watershed(grid: Grid, width: float, min_room: int = 0
-                        ) -> tuple[dict[Cell, int], list[set[Cell]]]:
-    """The open cells with their room (key), and the pieces of narrow cells, by the
-    ``watershed`` measure: the cells of two rooms next to each other, where they are at most
-    W apart (an opening that furniture interrupts is one doorway), and the free cells that no
-    seed reaches. ``min_room``: the fewest cells that a part of the free space eroded by W/2
-    covers with discs of W/2 (as for ``discs``), and the fewest cells of each part of a deeper
-    erosion that splits a part (smaller ones are pockets between furniture)."""
+def watershed_rooms(grid: Grid, width: float, min_room: int = 0):
+    """The rooms by the ``watershed`` measure, as an array of room numbers (1, 2, ...; 0 for
+    free space that no seed reaches: a whole component of the free space, too small for a
+    room). A gap of w cells has a clearance of floor((w + 1) / 2) at its middle (the distance
+    from a cell's centre to a wall cell's), so the free space is eroded to the cells whose
+    clearance exceeds floor((W + 1) / 2): it falls apart at the openings at most W wide (and
+    at W + 1 for an odd W, which the cells cannot tell apart). ``min_room``: the fewest cells that a part of the
+    eroded space covers with discs of that radius, and the fewest cells of each part of a
+    deeper erosion that splits a part (smaller ones are pockets between furniture). Each room
+    is 4-connected: it is the watershed basin of one connected seed."""
     import numpy as np
     from scipy import ndimage
     from skimage.segmentation import watershed
 
-    free = np.array([[ch in PASSABLE for ch in row] for row in grid.rows], dtype=bool)
+    free = grid.free_array()
     clearance = ndimage.distance_transform_edt(np.pad(free, 1))[1:-1, 1:-1]
+    radius = math.floor((width + 1) / 2)
     least = max(min_room, 1)
     markers = np.zeros(free.shape, dtype=np.int32)
-    parts, count = ndimage.label(clearance > width / 2)
+    parts, count = ndimage.label(clearance > radius)
     far, (rows, cols) = ndimage.distance_transform_edt(parts == 0, return_indices=True)
-    covered = np.bincount(parts[rows, cols][free & (far <= width / 2)], minlength=count + 1)
-    todo = [(parts == k, width / 2) for k in range(1, count + 1) if covered[k] >= least]
+    covered = np.bincount(parts[rows, cols][free & (far <= radius)], minlength=count + 1)
+    todo = [(parts == k, radius) for k in range(1, count + 1) if covered[k] >= least]
     while todo:
         part, level = todo.pop()
         for deeper in np.arange(math.floor(level) + 1, clearance[part].max()):
@@ -222,28 +232,7 @@ def narrow_by_watershed(grid: Grid, width: float, min_room: int = 0
                 break
         else:
             markers[part] = markers.max() + 1
-    rooms = watershed(-clearance, markers, mask=free)
-    # each cell of a room next to another room, with the lowest such neighbour
-    none = np.iinfo(np.int32).max
-    other = np.full(free.shape, none, dtype=np.int64)
-    padded = np.pad(rooms, 1)
-    for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1)):
-        near = padded[1 + dr:1 + dr + free.shape[0], 1 + dc:1 + dc + free.shape[1]]
-        np.minimum(other, np.where((near > 0) & (near != rooms), near, none), out=other)
-    band = (rooms > 0) & (other < none)
-    pair = np.where(band, np.minimum(rooms, other) * (int(rooms.max()) + 1)
-                    + np.maximum(rooms, other), 0)
-    reach = np.ones((3, 3), dtype=bool)
-    pieces = []
-    for key in np.unique(pair[band]):
-        near, _ = ndimage.label(ndimage.binary_dilation(pair == key, reach,
-                                                        iterations=max(1, round(width / 2))))
-        of = np.where(pair == key, near, 0)
-        pieces += _cells(of, int(of.max()))
-    unreached, count = ndimage.label(free & (rooms == 0))
-    pieces += _cells(unreached, count)
-    open_ = (rooms > 0) & ~band
-    return {(int(r), int(c)): int(rooms[r, c]) for r, c in zip(*np.nonzero(open_))}, pieces
+    return watershed(-clearance, markers, mask=free)
 
 
 def _cells(labels, count: int) -> list[set[Cell]]:
@@ -302,6 +291,7 @@ class Decomposition:
     doorway_cells: list[set[Cell]] = field(default_factory=list)   # per doorway
     doorway_names: list[str] = field(default_factory=list)
     min_room: int = 0
+    per_gap: bool = False
 
     @property
     def doorways(self) -> int:
@@ -324,29 +314,55 @@ class Decomposition:
 
 
 def decompose(grid: Grid, measure: str = "runs", width: float = 4,
-              weights: tuple[float, float] = (10, 14), min_room: int = 0) -> Decomposition:
+              weights: tuple[float, float] = (10, 14), min_room: int = 0,
+              per_gap: bool = False, progress: Progress = SILENT) -> Decomposition:
     """Rooms, corridors and doorways of ``grid`` by the rule of the module docstring; passages
     cost the octile length at ``weights`` (straight, diagonal step), rounded; ``min_room``
-    (``discs`` and ``watershed``): the fewest cells a room (a part of the eroded space) has."""
+    (``discs`` and ``watershed``): the fewest cells a room (a part of the eroded space) has;
+    ``per_gap`` (``watershed``): every gap between two rooms a doorway of its own, not only
+    those more than W apart; ``progress`` shows the phases of a large map."""
     if measure not in MEASURES:
         raise SymregError(f"unknown measure of narrowness {measure!r}")
     if not width >= 1:
         raise SymregError(f"the narrow width must be at least 1 cell (got {width:g})")
-    pieces = None          # watershed: its own pieces of narrow cells
-    if measure == "runs":
-        open_key = narrow_by_runs(grid, width)
-    elif measure == "discs":
-        open_key = narrow_by_discs(grid, width, min_room)
-    else:
-        open_key, pieces = narrow_by_watershed(grid, width, min_room)
-    free = grid.free_cells()
+    if per_gap and measure != "watershed":
+        raise SymregError("a door per gap needs the watershed measure (--segment watershed)")
+    with progress.phase("rooms and doorways", "steps") as bar:
+        if measure == "watershed":
+            rooms = watershed_rooms(grid, width, min_room)
+            bar.round()
+            areas, doors = _basins(grid, rooms, width, per_gap, bar)
+        else:
+            open_key = (narrow_by_runs(grid, width) if measure == "runs"
+                        else narrow_by_discs(grid, width, min_room))
+            areas, links = _rooms_and_pieces(grid, open_key)
+        for area in areas:
+            area.anchor = _anchor(area.own)
+            area.cells = set(area.own)
+    with progress.phase("passage lengths", "passages") as bar:
+        if measure == "watershed":
+            passages = [(a, b, _way(areas[a], areas[b], set(), weights, bar), d)
+                        for d, (_, pairs) in enumerate(doors) for a, b in pairs]
+            cells = {d: door_cells for d, (door_cells, _) in enumerate(doors)}
+        else:
+            passages, cells = _pieces_as_doorways(areas, links, weights, bar)
+    return _name(grid, areas, passages, cells, measure, width, min_room, per_gap)
+
+
+Link = tuple[int, int, set[Cell]]   # two areas and the narrow cells of a doorway between them
+
+
+def _rooms_and_pieces(grid: Grid, open_key: dict[Cell, int]) -> tuple[list[Area], list[Link]]:
+    """``runs`` and ``discs``: the open cells of one key, 4-connected, are rooms; each piece of
+    narrow cells is merged into the one room it touches, a doorway between two, or a corridor
+    with a doorway to each; two rooms (of two seeds) that touch cell to cell are joined by
+    a doorway there."""
     areas = [Area("room", comp) for comp in _components(open_key, open_key)]
     room_of = {x: i for i, area in enumerate(areas) for x in area.own}
-
-    links: list[tuple[int, int, set[Cell]]] = []   # (area, area, doorway cells to split)
-    if pieces is None:
-        pieces = _components([x for x in free if x not in open_key])
-    for piece in pieces:
+    touching = {tuple(sorted((room_of[x], room_of[n]))) for x in room_of
+                for n in ((x[0] + 1, x[1]), (x[0], x[1] + 1)) if room_of.get(n, room_of[x]) != room_of[x]}
+    links: list[Link] = [(a, b, set()) for a, b in sorted(touching)]
+    for piece in _components([x for x in grid.free_cells() if x not in open_key]):
         touching = sorted({room_of[n] for x in piece for n in _neighbours(x) if n in room_of})
         if len(touching) == 1:
             areas[touching[0]].own |= piece
@@ -355,13 +371,16 @@ def decompose(grid: Grid, measure: str = "runs", width: float = 4,
         else:
             areas.append(Area("corridor", piece))
             links += [(len(areas) - 1, t, set()) for t in touching]
-    for area in areas:
-        area.anchor = _anchor(area.own)
-        area.cells = set(area.own)
+    return areas, links
 
-    costed = sorted(((_way(areas[a], areas[b], piece, weights), a, b, i, piece)
+
+def _pieces_as_doorways(areas: list[Area], links: list[Link], weights: tuple[float, float], bar):
+    """The passages (a, b, cost, doorway) and each doorway's cells: where two areas touch,
+    that is their passage, else their cheapest doorway, its cells split between them; each
+    further one becomes a doorway region, whose two passages share its door."""
+    costed = sorted(((_way(areas[a], areas[b], piece, weights, bar), a, b, i, piece)
                      for i, (a, b, piece) in enumerate(links)),
-                    key=lambda t: (t[1], t[2], t[0], t[3]))   # per pair, the cheapest first
+                    key=lambda t: (t[1], t[2], bool(t[4]), t[0], t[3]))
     passages: list[tuple[int, int, int, int]] = []   # a, b, cost, doorway (before renumbering)
     cells: dict[int, set[Cell]] = {}
     joined: set[tuple[int, int]] = set()
@@ -376,13 +395,123 @@ def decompose(grid: Grid, measure: str = "runs", width: float = 4,
             door = Area("doorway", set(piece), set(piece), _anchor(piece))
             areas.append(door)
             d = len(areas) - 1
-            passages.append((a, d, _way(areas[a], door, set(), weights), i))
-            passages.append((d, b, _way(door, areas[b], set(), weights), i))
-    return _name(grid, areas, passages, cells, measure, width, min_room)
+            passages.append((a, d, _way(areas[a], door, set(), weights, bar), i))
+            passages.append((d, b, _way(door, areas[b], set(), weights, bar), i))
+    return passages, cells
 
 
+Door = tuple[set[Cell], list[tuple[int, int]]]   # a doorway's cells, the area pairs it joins
+
+
+def _basins(grid: Grid, rooms, width: float, per_gap: bool, bar) -> tuple[list[Area], list[Door]]:
+    """``watershed``: each basin is a room (4-connected), and each free component that no seed
+    reached a corridor of its own (it touches no room). Two rooms are joined where their
+    cells touch: a *gap* is a 4-connected set of the cells of two rooms next to each other,
+    and the gaps of one pair at most W apart (an opening that furniture interrupts) are one
+    doorway, unless ``per_gap``. The pair's largest doorway is its passage; every further
+    one is cut out of the two rooms, one doorway region per gap, whose passages share the
+    doorway's door. A gap whose cutting would split or empty a room, or that touches a third
+    area or is no longer connected, stays in the rooms: the pair's passage (and its door) stands for it too. So
+    the regions are connected, and regions that touch are connected through passages."""
+    import numpy as np
+    from scipy import ndimage
+
+    free = grid.free_array()
+    count = int(rooms.max())
+    owner = rooms.astype(np.int64) - 1                # area index per cell; -1: none
+    spare, spares = ndimage.label(free & (rooms == 0))
+    owner[spare > 0] = spare[spare > 0] + count - 1
+    kinds = ["room"] * count + ["corridor"] * spares
+    boxes = ndimage.find_objects(owner + 1)
+    doors: list[Door] = []
+    for a, b, touching in _touching(rooms):
+        gaps = _components(touching)
+        doorways = [[g] for g in gaps] if per_gap else _near(gaps, width)
+        doorways.sort(key=lambda group: (-sum(map(len, group)), min(min(g) for g in group)))
+        main: Door = (set().union(*doorways[0]), [(a, b)])
+        doors.append(main)
+        for group in doorways[1:]:
+            cut = [kinds.append("doorway") or len(kinds) - 1 for gap in group
+                   if _cut(owner, boxes, gap, a, b, len(kinds))]
+            if cut:
+                doors.append((set().union(*group), [p for d in cut for p in ((a, d), (d, b))]))
+            else:
+                main[0].update(*group)
+        bar.round()
+    return [Area(kind, cells) for kind, cells in zip(kinds, _cells(owner + 1, len(kinds)))], doors
+
+
+def _touching(rooms):
+    """(a, b, cells) for every two rooms next to each other (area indices a < b: room - 1), with
+    the cells of both that touch the other, in the order of the pairs."""
+    import numpy as np
+
+    found = []
+    for near, far in ((rooms[:, :-1], rooms[:, 1:]), (rooms[:-1, :], rooms[1:, :])):
+        r, c = np.nonzero((near != far) & (near > 0) & (far > 0))
+        dr, dc = (0, 1) if near.shape[1] < rooms.shape[1] else (1, 0)
+        low, high = np.minimum(near[r, c], far[r, c]), np.maximum(near[r, c], far[r, c])
+        found += [np.stack([low, high, r, c], 1), np.stack([low, high, r + dr, c + dc], 1)]
+    table = np.unique(np.concatenate(found), axis=0) if found else np.zeros((0, 4), int)
+    out = []
+    for (a, b), rows in _groups(table):
+        out.append((int(a) - 1, int(b) - 1, {(int(r), int(c)) for r, c in rows}))
+    return out
+
+
+def _groups(table):
+    """Rows of a sorted (a, b, r, c) table grouped by (a, b)."""
+    import numpy as np
+
+    if not len(table):
+        return []
+    starts = np.flatnonzero(np.any(np.diff(table[:, :2], axis=0) != 0, axis=1)) + 1
+    return [((part[0, 0], part[0, 1]), part[:, 2:]) for part in np.split(table, starts)]
+
+
+def _near(gaps: list[set[Cell]], width: float) -> list[list[set[Cell]]]:
+    """The gaps grouped where two are at most ``width`` cells apart (row or column)."""
+    import numpy as np
+    from scipy.spatial import cKDTree
+
+    cells = [(x, g) for g, gap in enumerate(gaps) for x in sorted(gap)]
+    parent = list(range(len(gaps)))
+
+    def find(g: int) -> int:
+        while parent[g] != g:
+            parent[g] = parent[parent[g]]
+            g = parent[g]
+        return g
+
+    tree = cKDTree(np.array([x for x, _ in cells], dtype=float))
+    for i, j in tree.query_pairs(width, p=np.inf):
+        parent[find(cells[i][1])] = find(cells[j][1])
+    groups: dict[int, list[set[Cell]]] = {}
+    for g, gap in enumerate(gaps):
+        groups.setdefault(find(g), []).append(gap)
+    return list(groups.values())
+
+
+def _cut(owner, boxes, gap: set[Cell], a: int, b: int, new: int) -> bool:
+    """Make the cells of ``gap`` still in rooms a and b the area ``new``, if that leaves both
+    rooms connected and not empty, and the new area connected, next to both and to no other
+    area (so no other two areas stop touching)."""
+    from scipy import ndimage
+
+    mine = [x for x in gap if owner[x] in (a, b)]
+    if not mine or len(_components(mine)) != 1:
+        return False
+    rows, cols = zip(*mine)
+    before = owner[rows, cols].copy()
+    owner[rows, cols] = new
+    nearby = {int(owner[n]) for x in mine for n in _neighbours(x)
+              if 0 <= n[0] < owner.shape[0] and 0 <= n[1] < owner.shape[1]}
+    if {a, b} <= nearby <= {a, b, new, -1} and all(ndimage.label(owner[boxes[k]] == k)[1] == 1 for k in (a, b)):
+        return True
+    owner[rows, cols] = before
+    return False
 def _name(grid: Grid, areas: list[Area], passages, cells: dict[int, set[Cell]], measure: str,
-          width: float, min_room: int) -> Decomposition:
+          width: float, min_room: int, per_gap: bool) -> Decomposition:
     """Areas in row-major order of their first cell, named; passages and doorways renumbered,
     doorways named after their middle cell."""
     order = sorted(range(len(areas)), key=lambda i: min(areas[i].own))
@@ -403,7 +532,7 @@ def _name(grid: Grid, areas: list[Area], passages, cells: dict[int, set[Cell]], 
         names.append(name if name not in names else f"{name}_{names.count(name)}")
     return Decomposition(grid, areas, [Passage(a, b, cost, doorway_ids[d])
                                        for a, b, cost, d in renamed], measure, width,
-                         doorway_cells, names, min_room)
+                         doorway_cells, names, min_room, per_gap)
 
 
 def _neighbours(x: Cell):
@@ -463,9 +592,10 @@ def _split(piece: set[Cell], a: set[Cell], b: set[Cell]) -> dict[Cell, int]:
     return side
 
 
-def _way(a: Area, b: Area, piece: set[Cell], weights: tuple[float, float]) -> int:
+def _way(a: Area, b: Area, piece: set[Cell], weights: tuple[float, float], bar) -> int:
     """Octile length of the shortest way from a's anchor to b's through their own cells and
-    ``piece``, rounded."""
+    ``piece``, rounded (one more on the progress ``bar``)."""
+    bar.round()
     return round(octile_path(a.own | b.own | piece, a.anchor, b.anchor, weights)[0])
 
 

@@ -3,7 +3,7 @@ regions carry the task's labels, where the robot starts; the ``.srg`` text with 
 comments, and the map read back from them for plots. Both map imports build on it.
 
 The ``.srg`` written by ``srg_text`` carries the map in ``#|`` comment lines after a line
-``# grid map HxW MEASURE WIDTH [min-room N]`` (the decomposition is recomputed from them), and
+``# grid map HxW MEASURE WIDTH [min-room N] [per-gap]`` (the decomposition is recomputed from them), and
 each door's cells in a ``# door NAME ...: cells ROW:COL-COL ...`` line; the parser ignores
 comments.
 """
@@ -38,6 +38,7 @@ class Imported:
     seeded: dict[str, str] = field(default_factory=dict)   # proposition -> the region it labels
     door_doorways: dict[str, int] = field(default_factory=dict)   # door name -> doorway index
     warning: str | None = None     # why the decomposition looks degenerate
+    remarks: list[str] = field(default_factory=list)   # what the import left out, and why
 
     def summary(self) -> str:
         kinds = [a.kind for a in self.decomposition.areas]
@@ -85,7 +86,7 @@ class Imported:
                f"--labels {p}=... to place it)" for p, region in self.seeded.items()]
         if self.warning:
             out.append(f"warning: {self.warning}")
-        return out
+        return out + self.remarks
 
 
 def to_world(dec: Decomposition, doors: int | str = "all", seed: int = 0, task: str = "F goal",
@@ -96,9 +97,11 @@ def to_world(dec: Decomposition, doors: int | str = "all", seed: int = 0, task: 
     first the doorways off the ways from the start to the labelled regions in a random
     spanning tree (so that, while there are enough of them, every labelled region can be reached
     with every door closed), then the others; ``labels`` name the region of a cell and must be
-    propositions of the task; its other propositions label seeded rooms; ``start``: the region
-    of this cell (default: of the first free cell, row-major); ``where_possible``: the task is
-    owed only where it can be done (``task ... where possible``)."""
+    propositions of the task, each in the start's part of the map (connected with every door
+    open); its other propositions label seeded rooms there; ``start``: the region of this
+    cell (default: of the first free cell, row-major, of the largest part of the free space);
+    ``where_possible``: the task is owed only where it can be done (``task ... where
+    possible``)."""
     from symreg.automaton import TaskError, translate
 
     grid, areas = dec.grid, dec.areas
@@ -118,7 +121,15 @@ def to_world(dec: Decomposition, doors: int | str = "all", seed: int = 0, task: 
                                         f"(`{grid.rows[r][c]}`)")
         return region_of[cell]
 
-    start_area = region_at(start, "start") if start is not None else region_of[grid.free_cells()[0]]
+    part = _parts(len(areas), dec.passages)
+    if start is None:       # the first free cell of the largest part of the free space
+        size: dict[int, int] = {}
+        for i, area in enumerate(areas):
+            size[part[i]] = size.get(part[i], 0) + len(area.cells)
+        largest = min(size, key=lambda k: (-size[k], k))
+        start_area = region_of[next(x for x in grid.free_cells() if part[region_of[x]] == largest)]
+    else:
+        start_area = region_at(start, "start")
     try:
         propositions = translate(task).aps
     except TaskError as error:
@@ -132,9 +143,14 @@ def to_world(dec: Decomposition, doors: int | str = "all", seed: int = 0, task: 
                               f"use{hint}")
     named: dict[int, set[str]] = {}
     for name, cell in labels.items():
-        named.setdefault(region_at(cell, f"label {name}"), set()).add(name)
-    rooms = [i for i, a in enumerate(areas) if a.kind == "room" and i != start_area] or \
-        [i for i in range(len(areas)) if i != start_area] or [start_area]
+        i = region_at(cell, f"label {name}")
+        if part[i] != part[start_area]:
+            raise SymregError(f"the label {name} (row {cell[0]}, col {cell[1]}) cannot be "
+                              f"reached from the start ({areas[start_area].name}) even with "
+                              f"every door open: no free space joins them in {grid.path}")
+        named.setdefault(i, set()).add(name)
+    reachable = [i for i in range(len(areas)) if part[i] == part[start_area] and i != start_area]
+    rooms = [i for i in reachable if areas[i].kind == "room"] or reachable or [start_area]
     seeded: dict[str, str] = {}
     for p in propositions:
         if p not in labels:
@@ -223,6 +239,22 @@ def _needed(n: int, passages, start: int, labelled: set[int], rng: random.Random
     return needed
 
 
+def _parts(n: int, passages) -> list[int]:
+    """For each area, the lowest area it is connected to with every door open."""
+    part = list(range(n))
+
+    def find(x: int) -> int:
+        while part[x] != x:
+            part[x] = part[part[x]]
+            x = part[x]
+        return x
+
+    for p in passages:
+        a, b = find(p.a), find(p.b)
+        part[max(a, b)] = min(a, b)
+    return [find(x) for x in range(n)]
+
+
 def _known_reach(world: World) -> set[str]:
     seen, todo = {world.start}, [world.start]
     while todo:
@@ -241,7 +273,8 @@ def srg_text(imported: Imported, head: str) -> str:
     grid = dec.grid
     doors = [f"# door {name} ({' <-> '.join(joined)}): cells {_runs_text(cells)}\n"
              for name, (joined, cells) in imported.door_places().items()]
-    rule = f"{dec.measure} {dec.width:g}" + (f" min-room {dec.min_room}" if dec.min_room else "")
+    rule = (f"{dec.measure} {dec.width:g}" + (f" min-room {dec.min_room}" if dec.min_room else "")
+            + (" per-gap" if dec.per_gap else ""))
     tail = (f"{MAP_MARK} {grid.height}x{grid.width} {rule}\n"
             + "".join(f"#|{row}\n" for row in grid.rows))
     return head + to_srg(imported.world) + "".join(doors) + tail
@@ -299,16 +332,17 @@ def embedded_map(path: str | Path) -> Backdrop | None:
         raise SymregError(f"{where} the map in its `#|` comments is damaged (rows of unequal "
                           "length, missing rows or other characters)")
     grid = Grid(Path(path).stem, rows, str(path))
-    measure, width, min_room = "runs", 4.0, 0
+    measure, width, min_room, per_gap = "runs", 4.0, 0, False
     try:
-        if words[1] == "grid":         # "# grid map HxW MEASURE WIDTH [min-room N]"
+        if words[1] == "grid":         # "# grid map HxW MEASURE WIDTH [min-room N] [per-gap]"
             measure, width = words[4], float(words[5])
             min_room = int(words[7]) if len(words) >= 8 and words[6] == "min-room" else 0
+            per_gap = words[-1] == "per-gap"
         elif words[-2] == "narrow":
             width = float(words[-1])
     except (IndexError, ValueError):
         raise SymregError(f"{where} the line `{lines[marks[-1]]}` is damaged") from None
     if measure not in MEASURES:
         raise SymregError(f"{where} the line `{lines[marks[-1]]}` is damaged")
-    dec = decompose(grid, measure, max(1.0, width), min_room=min_room)
+    dec = decompose(grid, measure, max(1.0, width), min_room=min_room, per_gap=per_gap)
     return Backdrop(grid, {a.name: a.cells for a in dec.areas})

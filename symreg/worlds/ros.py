@@ -15,15 +15,18 @@ by the ``watershed`` measure (the rooms of an open plan, split where they narrow
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from symreg.errors import FileError, SpecError, SymregError
+from symreg.runtime.progress import SILENT, Progress
 from symreg.worlds.grid import Cell, Decomposition, Grid, decompose
 from symreg.worlds.mapworld import Imported, srg_text as world_text, to_world
+from symreg.worlds.robot import describe, fit_robot
 
 DOOR_WIDTH = 1.0      # metres: a doorway of ROS maps is 0.8-1 m
 MIN_ROOM = 2.5        # square metres
+ROBOT_RADIUS = 0.1    # metres: Nav2's robot_radius for a TurtleBot3 Burger
 SEGMENTS = ("watershed", "discs")   # grid.MEASURES that suit ROS maps; the first is the default
 COST_PER_METRE = 100  # passages cost centimetres
 MODES = ("trinary", "scale", "raw")
@@ -33,12 +36,14 @@ Point = tuple[float, float]
 
 @dataclass(frozen=True)
 class RosMap:
-    """A ROS map: its grid ('.' free, '@' not) and where its cells are in the map frame."""
+    """A ROS map: its grid ('.' free, '@' not) and where its cells are in the map frame;
+    ``image``: the grid as the image has it, before the robot was fitted (``robot.py``)."""
 
     grid: Grid
     resolution: float
     origin: tuple[float, float, float]
     yaml_path: str
+    image: Grid | None = None
 
     def cell_at(self, point: Point) -> Cell:
         """The cell whose square holds ``point`` (map frame, metres)."""
@@ -65,9 +70,16 @@ class RosMap:
             raise SymregError(f"the point ({x:g}, {y:g}) of the {what} is outside the map "
                               f"{self.yaml_path}")
         if not self.grid.free(cell):
-            raise SymregError(f"the point ({x:g}, {y:g}) of the {what} is not free space in "
+            why = ("free space too small for the robot (--robot-radius)"
+                   if self.image is not None and self.image.free(cell) else "not free space")
+            raise SymregError(f"the point ({x:g}, {y:g}) of the {what} is {why} in "
                               f"{self.yaml_path} (cell row {cell[0]}, col {cell[1]})")
         return cell
+
+    def where(self, cell: Cell) -> str:
+        """A cell as a point of the map frame, for messages."""
+        x, y = self.point_of(cell)
+        return f"({x:.2f}, {y:.2f})"
 
 
 def read_ros(path: str | Path, unknown: str = "wall") -> RosMap:
@@ -77,9 +89,11 @@ def read_ros(path: str | Path, unknown: str = "wall") -> RosMap:
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as error:
-        raise FileError(f"cannot read the map: {getattr(error, 'strerror', None) or error}",
-                        str(path)) from None
+    except OSError as error:
+        raise FileError(f"cannot read the map: {error.strerror}", str(path)) from None
+    except UnicodeDecodeError:
+        raise FileError("not a map YAML file but binary data (an image?): give the YAML file "
+                        "that map_saver wrote beside the image", str(path)) from None
     lines = text.splitlines()
 
     def error(message: str, line: int, column: int = 1) -> SpecError:
@@ -173,10 +187,11 @@ def _occupancy(image: Path, at, error, negate: bool, mode: str, occupied: float,
 
 
 def decompose_ros(ros: RosMap, door_width: float = DOOR_WIDTH, min_room: float = MIN_ROOM,
-                  segment: str = SEGMENTS[0]) -> Decomposition:
+                  segment: str = SEGMENTS[0], per_gap: bool = False,
+                  progress: Progress = SILENT) -> Decomposition:
     """Rooms and doorways of a ROS map: ``door_width`` in metres (openings at most this wide are
     doorways), ``min_room`` in square metres (smaller pockets are not rooms), ``segment`` one
-    of ``SEGMENTS``."""
+    of ``SEGMENTS``, ``per_gap``: a door for every gap (``grid.decompose``)."""
     if segment not in SEGMENTS:
         raise SymregError(f"--segment takes {' or '.join(SEGMENTS)} (got {segment!r})")
     if not door_width > 0:
@@ -186,20 +201,54 @@ def decompose_ros(ros: RosMap, door_width: float = DOOR_WIDTH, min_room: float =
     width = max(1.0, door_width / ros.resolution)
     step = COST_PER_METRE * ros.resolution
     return decompose(ros.grid, segment, width, (step, step * math.sqrt(2)),
-                     round(min_room / ros.resolution ** 2))
+                     round(min_room / ros.resolution ** 2), per_gap, progress)
+
+
+def no_room(ros: RosMap, door_width: float, min_room: float) -> str:
+    """Why the map has no room, with the widest free space and what to try."""
+    import numpy as np
+    from scipy import ndimage
+
+    clearance = ndimage.distance_transform_edt(np.pad(ros.grid.free_array(), 1))[1:-1, 1:-1]
+    widest = int(clearance.max())
+    at = ros.where(tuple(int(v) for v in np.unravel_index(clearance.argmax(), clearance.shape)))
+    across = f"{(2 * widest - 1) * ros.resolution:g}-{2 * widest * ros.resolution:g} m"
+    text = (f"no room: no free space is wider than the door width {door_width:g} m or, if it "
+            f"is, larger than --min-room {min_room:g} m² (the widest is {across} across, at "
+            f"{at})")
+    if widest >= 2:
+        return text + (f"; try --door-width {(2 * widest - 2) * ros.resolution:g} or less, or a "
+                       "smaller --min-room")
+    return text + "; at this resolution the map is too narrow for rooms: it is corridors"
 
 
 def import_ros(path: str | Path, *, doors: int | str = "all", seed: int = 0,
                task: str = "F goal", labels: dict[str, Point] | None = None,
                start: Point | None = None, door_width: float = DOOR_WIDTH,
                min_room: float = MIN_ROOM, unknown: str = "wall",
-               where_possible: bool = True, segment: str = SEGMENTS[0]) -> tuple[Imported, RosMap]:
-    """Read, decompose and build; ``labels`` and ``start`` are points of the map frame."""
-    ros = read_ros(path, unknown)
+               where_possible: bool = True, segment: str = SEGMENTS[0],
+               robot_radius: float = ROBOT_RADIUS, per_gap: bool = False,
+               progress: Progress = SILENT) -> tuple[Imported, RosMap]:
+    """Read, fit the robot, decompose and build; ``labels`` and ``start`` are points of the
+    map frame."""
+    if not robot_radius >= 0:
+        raise SymregError(f"the robot radius must be at least 0 m (got {robot_radius:g})")
+    image = read_ros(path, unknown)
+    fit = fit_robot(image.grid, image.resolution, robot_radius)
+    ros = replace(image, grid=fit.grid, image=image.grid)
     cells = {name: ros.free_cell(point, f"label {name}") for name, point in (labels or {}).items()}
     first = ros.free_cell(start, "start") if start is not None else None
-    dec = decompose_ros(ros, door_width, min_room, segment)
-    return to_world(dec, doors, seed, task, cells, first, where_possible), ros
+    if not ros.grid.free_cells():
+        raise SymregError(f"{ros.yaml_path}: the map has no free space a robot of radius "
+                          f"{robot_radius:g} m fits in (--robot-radius)")
+    dec = decompose_ros(ros, door_width, min_room, segment, per_gap, progress)
+    imported = to_world(dec, doors, seed, task, cells, first, where_possible)
+    if not any(a.kind == "room" for a in dec.areas):
+        imported.warning = no_room(ros, door_width, min_room)
+    fitted = describe(fit, robot_radius, ros.where)
+    if fitted:
+        imported.remarks.append(fitted)
+    return imported, ros
 
 
 def srg_text(imported: Imported, ros: RosMap) -> str:
