@@ -23,6 +23,8 @@ _HOMES = {
     "solve": "api", "simulate": "api", "compare": "api", "make_engine": "api",
     "Solution": "result", "Run": "result", "Evaluation": "result",
     "Controller": "strategy", "SymregError": "errors",
+    "import_ros": "worlds.imports", "import_movingai": "worlds.imports",
+    "import_ctp": "worlds.imports", "MapImport": "worlds.imports",
 }
 __all__ = sorted(_HOMES) + ["__version__"]
 
@@ -33,6 +35,7 @@ if TYPE_CHECKING:
     from symreg.language.parser import load, parse
     from symreg.result import Evaluation, Run, Solution
     from symreg.strategy import Controller
+    from symreg.worlds.imports import MapImport, import_ctp, import_movingai, import_ros
 
 
 def __getattr__(name: str):

@@ -184,3 +184,159 @@ def test_random_slam_maps_keep_the_promise_long(tmp_path, pixels, options, data)
     if not (pixels == FREE).any():
         return
     check_import(tmp_path, pixels, options, _places(data.draw, pixels))
+
+
+# ----- the cases of the user trial ---------------------------------------------------------------
+def room_map_pixels() -> np.ndarray:
+    """maps/room-64-64-8.map as an image: free 254, wall 0."""
+    rows = ROOM_MAP.read_text().split("\n")[4:68]
+    return np.array([[FREE if ch == "." else WALL for ch in row] for row in rows], dtype=np.uint8)
+
+
+def test_room_map_at_a_quarter_metre_imports(tmp_path, cli):
+    """room-64-64-8 as a ROS map at 0.25 m a cell, default options: it used to end in an
+    AssertionError from ``octile_path`` (exit 1); now its 7 x 7 cell rooms (1.75 m) are rooms."""
+    path = write_ros(tmp_path, room_map_pixels(), 0.25)
+    r = cli("import", "ros", path, "-o", tmp_path / "w.srg")
+    assert r.code == 0 and "Traceback" not in r.err, r.err
+    imported, _ = import_ros(path)
+    keeps_the_promise(imported)
+    assert sum(a.kind == "room" for a in imported.decomposition.areas) >= 56
+
+
+@pytest.mark.parametrize("door", [0.3, 0.5, 1.0, 1.5, 2.0])
+@pytest.mark.parametrize("room", [1.0, 1.5, 2.0, 3.0, 4.0])
+def test_room_grids_at_five_centimetres(tmp_path, door, room):
+    """3 x 3 rooms of ``room`` metres with 0.5 m doorways at 0.05 m a cell, at the door width
+    ``door``: some of these 25 used to crash, now all keep the promise."""
+    pixels = room_grid(3, 3, round(room / 0.05), 10)
+    imported, _ = import_ros(write_ros(tmp_path, pixels, 0.05), door_width=door)
+    keeps_the_promise(imported)
+
+
+def test_room_grid_at_half_a_metre_with_tiny_doors_and_rooms(tmp_path):
+    """A 32 x 32 room grid (rooms of 3 cells, 1.5 m; doorways of one cell, 0.5 m) at
+    ``--door-width 0.1 --min-room 0.01``: every room touching another cell to cell has a
+    passage to it, the start's room included (it used to have none: regret 0, the task
+    impossible)."""
+    pixels = room_grid(8, 8, 3, 1)
+    imported, _ = import_ros(write_ros(tmp_path, pixels, 0.5), door_width=0.1, min_room=0.01,
+                             start=(0.75, 15.75))
+    keeps_the_promise(imported)
+    dec = imported.decomposition
+    start = next(i for i, a in enumerate(dec.areas) if a.name == imported.world.start)
+    assert any(start in (p.a, p.b) for p in dec.passages)
+
+
+def bookstore(tmp_path: Path) -> Path:
+    """Two 2 m rooms joined by a 0.8 m doorway at 0.05 m a cell, inside a wall 0.2 m thick
+    dotted with single free pixels (SLAM specks), one of them at (0.075, 2.325)."""
+    pixels = np.pad(room_grid(1, 2, 40, 16), 3, constant_values=WALL)
+    pixels[1, 1::5] = FREE
+    return write_ros(tmp_path, pixels, 0.05)
+
+
+def test_specks_are_not_regions(tmp_path, cli):
+    """The specks are left out as walls (the import says how many), so the two rooms are the
+    only regions; a goal on a speck is refused in one sentence."""
+    path = bookstore(tmp_path)
+    r = cli("import", "ros", path, "-o", tmp_path / "w.srg")
+    assert r.code == 0, r.err
+    assert "2 regions (2 rooms)" in r.err and "too small for it" in r.err, r.err
+    r = cli("import", "ros", path, "--labels", "goal=0.075,2.325", "-o", tmp_path / "x.srg")
+    assert r.code == 2 and "free space too small for the robot" in r.err, r.err
+    assert len(r.err.strip().splitlines()) == 1 and not (tmp_path / "x.srg").exists()
+
+
+def test_a_label_the_start_cannot_reach_is_named(tmp_path, cli):
+    """Without the robot (radius 0) a speck is free space of its own: a goal there is refused,
+    naming the label (it was accepted, and `solve` answered that the task was impossible)."""
+    r = cli("import", "ros", bookstore(tmp_path), "--robot-radius", "0", "--labels",
+            "goal=0.075,2.325", "--start=1,1", "-o", tmp_path / "w.srg")
+    assert r.code == 2 and "the label goal" in r.err and "cannot be reached" in r.err, r.err
+    assert not (tmp_path / "w.srg").exists()
+
+
+def test_openings_narrower_than_the_robot_are_said(tmp_path, cli):
+    """A 0.15 m gap between the two rooms (and a 0.8 m doorway): a robot of radius 0.1 m does
+    not fit through the gap, and the import names where it is."""
+    pixels = room_grid(1, 2, 40, 16)
+    pixels[3:6, 41] = FREE
+    path = write_ros(tmp_path, pixels, 0.05)
+    r = cli("import", "ros", path, "-o", tmp_path / "w.srg")
+    assert r.code == 0 and "1 opening narrower than it (at (2.08, 1.93))" in r.err, r.err
+    imported, _ = import_ros(path)
+    assert all(not imported.decomposition.grid.free((r, 41)) for r in (3, 4, 5))
+
+
+def test_door_width_is_at_most(tmp_path):
+    """--door-width 0.5 on 0.5 m openings (one cell at 0.5 m): they are doorways."""
+    pixels = room_grid(2, 2, 3, 1)
+    imported, _ = import_ros(write_ros(tmp_path, pixels, 0.5), door_width=0.5, min_room=1)
+    assert [a.kind for a in imported.decomposition.areas] == ["room"] * 4
+    assert imported.decomposition.doorways == 4
+
+
+def test_no_room_says_the_widest_space_and_what_to_try(tmp_path, cli):
+    """A 1.6 m square room at the defaults (door width 1 m, rooms of 2.5 m²)."""
+    r = cli("import", "ros", write_ros(tmp_path, room_grid(1, 1, 32, 1), 0.05),
+            "-o", tmp_path / "w.srg")
+    assert r.code == 0
+    warning = next(line for line in r.err.splitlines() if line.startswith("warning:"))
+    assert "the widest is 1.55-1.6 m across" in warning and "try --door-width" in warning
+
+
+def test_the_image_instead_of_the_yaml(tmp_path, cli):
+    path = write_ros(tmp_path, room_grid(1, 1, 8, 1), 0.05).with_suffix(".pgm")
+    r = cli("import", "ros", path, "-o", tmp_path / "w.srg")
+    assert r.code == 2 and r.err.count("\n") == 1, r.err
+    assert r.err.startswith(f"{path}: error: not a map YAML file but binary data"), r.err
+
+
+def test_a_door_per_gap(tmp_path):
+    """Two rooms whose wall has two gaps 0.5 m apart: by default (door width 1 m) one door
+    stands for both; with ``per_gap`` each gap is a door of its own (a doorway region)."""
+    pixels = room_grid(1, 2, 40, 1)
+    pixels[1:-1, 41] = WALL
+    pixels[10:20, 41] = pixels[30:40, 41] = FREE
+    path = write_ros(tmp_path, pixels, 0.05)
+    one, _ = import_ros(path)
+    two, _ = import_ros(path, per_gap=True)
+    assert one.decomposition.doorways == 1 and two.decomposition.doorways == 2
+    assert [a.kind for a in two.decomposition.areas].count("doorway") == 1
+    keeps_the_promise(two)
+
+
+def test_import_has_limits_and_progress(tmp_path, cli, capsys):
+    from symreg.runtime.progress import Progress
+
+    path = bookstore(tmp_path)
+    r = cli("import", "ros", path, "--max-memory", "1", "-o", tmp_path / "w.srg")
+    assert r.code == 2 and "--max-memory 1 MiB is below" in r.err, r.err
+    r = cli("import", "ros", path, "--timeout", "0.001", "-o", tmp_path / "w.srg")
+    assert r.code == 2 and "the time limit of 0.001 s was reached" in r.err, r.err
+    assert not (tmp_path / "w.srg").exists()
+    capsys.readouterr()
+    import_ros(path, progress=Progress(enabled=True))
+    err = capsys.readouterr().err
+    assert "rooms and doorways" in err and "passage lengths" in err
+
+
+def test_the_front_door(tmp_path, cli):
+    """``symreg.import_ros`` (and the two others) give what ``symreg.load`` reads from the
+    file the command writes, and the decomposition."""
+    import symreg
+
+    path = bookstore(tmp_path)
+    out = tmp_path / "w.srg"
+    assert cli("import", "ros", path, "--labels", "goal=3,1", "-o", out).code == 0
+    got = symreg.import_ros(path, labels={"goal": (3, 1)})
+    assert got.spec.world == symreg.load(out).world and got.text == out.read_text()
+    assert len(got.decomposition.areas) == 2 and " 2 regions (2 rooms)" in got.notes[0]
+    assert symreg.solve(got.spec).regret is not None
+    moving = symreg.import_movingai(ROOM_MAP, doors=4)
+    assert moving.decomposition.doorways == 82 and moving.spec.world.doors
+    graph = tmp_path / "g.graph"
+    graph.write_text("p 3 3\ne 1 2 0.5 4\ne 2 3 1 2\ne 1 3 0.5 9\n")
+    ctp = symreg.import_ctp(graph)
+    assert ctp.decomposition is None and len(ctp.spec.world.regions) == 3

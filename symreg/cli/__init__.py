@@ -334,7 +334,9 @@ def _import_ros(args) -> int:
                                labels=dict(args.labels), start=args.start,
                                door_width=args.door_width, min_room=args.min_room,
                                unknown=args.unknown, where_possible=not args.must,
-                               segment=args.segment)
+                               segment=args.segment, robot_radius=args.robot_radius,
+                               per_gap=args.door_per_gap,
+                               progress=Progress.for_terminal(args.quiet))
     return _write_import(args, imported, srg_text(imported, ros))
 
 
@@ -347,6 +349,7 @@ def _json_beside(args) -> None:
 
 def _write_import(args, imported, text: str) -> int:
     """The world (file or stdout), its picture, and the summary and notes on stderr."""
+    deadline.finished()
     if args.plot:
         from symreg.outputs.plot import plot_decomposition
         plot_decomposition(imported.decomposition, args.plot,
@@ -684,6 +687,19 @@ def _arguments() -> argparse.ArgumentParser:
                         "(cells covered by discs wider than the door width)")
     g.add_argument("--unknown", choices=("wall", "free"), default="wall",
                    help="what unknown cells are (default wall)")
+    g.add_argument("--robot-radius", type=float, default=0.1, metavar="M",
+                   help="the robot's radius in metres (default 0.1, a TurtleBot3 Burger): free "
+                        "space it cannot stand in (specks) and openings narrower than it are "
+                        "left out, and the import names them; 0 keeps every free cell")
+    g.add_argument("--door-per-gap", action="store_true",
+                   help="a door for every gap between two rooms (default: gaps less than "
+                        "the door width apart, as around furniture, share one door)")
+    g.add_argument("--quiet", action="store_true", help="no progress bars on stderr")
+    g.add_argument("--timeout", type=_positive, metavar="S", dest="time_limit",
+                   help="give up (exit 2, no output file) after S seconds")
+    g.add_argument("--max-memory", type=_positive, metavar="MiB",
+                   help="a limit on the resident memory of the whole process (MiB); "
+                        "reaching it is an error (exit 2, no output file)")
     g.set_defaults(run=_import_ros)
     g = kind.add_parser("ctp", help="a Canadian Traveller Problem graph: `p V E`, then `e u v p "
                                     "w` per edge (docs/ctp.md)")

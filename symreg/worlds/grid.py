@@ -199,16 +199,18 @@ def _clearance(free, cap: int):
     return np.minimum(np.sqrt(best), cap)
 
 
-def watershed_rooms(grid: Grid, width: float, min_room: int = 0):
+def watershed_rooms(grid: Grid, width: float, min_room: int = 0, progress: Progress = SILENT):
     """The rooms by the ``watershed`` measure, as an array of room numbers (1, 2, ...; 0 for
     free space that no seed reaches: a whole component of the free space, too small for a
     room). A gap of w cells has a clearance of floor((w + 1) / 2) at its middle (the distance
     from a cell's centre to a wall cell's), so the free space is eroded to the cells whose
     clearance exceeds floor((W + 1) / 2): it falls apart at the openings at most W wide (and
-    at W + 1 for an odd W, which the cells cannot tell apart). ``min_room``: the fewest cells that a part of the
-    eroded space covers with discs of that radius, and the fewest cells of each part of a
-    deeper erosion that splits a part (smaller ones are pockets between furniture). Each room
-    is 4-connected: it is the watershed basin of one connected seed."""
+    at W + 1 for an odd W, which the cells cannot tell apart). ``min_room``: the fewest cells
+    that a part of the eroded space covers with discs of that radius, and the fewest cells of
+    each part of a deeper erosion that splits a part (smaller ones are pockets between
+    furniture). Each room is 4-connected: it is the watershed basin of one connected seed.
+    Each part is eroded inside its own bounding box, so a large map costs its parts' areas,
+    not the map's area per part; ``progress`` counts the parts done."""
     import numpy as np
     from scipy import ndimage
     from skimage.segmentation import watershed
@@ -220,18 +222,23 @@ def watershed_rooms(grid: Grid, width: float, min_room: int = 0):
     markers = np.zeros(free.shape, dtype=np.int32)
     parts, count = ndimage.label(clearance > radius)
     far, (rows, cols) = ndimage.distance_transform_edt(parts == 0, return_indices=True)
-    covered = np.bincount(parts[rows, cols][free & (far <= radius)], minlength=count + 1)
-    todo = [(parts == k, radius) for k in range(1, count + 1) if covered[k] >= least]
+    covered = np.bincount(parts[rows, cols][free & (far <= radius + 0.5)], minlength=count + 1)
+    boxes = ndimage.find_objects(parts)
+    todo = [(boxes[k - 1], parts[boxes[k - 1]] == k, radius)   # (box, part inside it, level)
+            for k in range(1, count + 1) if covered[k] >= least]
+    seeds = 0
     while todo:
-        part, level = todo.pop()
-        for deeper in np.arange(math.floor(level) + 1, clearance[part].max()):
-            pieces, count = ndimage.label(part & (clearance > deeper))
+        box, part, level = todo.pop()
+        for deeper in np.arange(math.floor(level) + 1, clearance[box][part].max()):
+            pieces, count = ndimage.label(part & (clearance[box] > deeper))
             big = _big(pieces, count, least)
             if len(big) >= 2:
-                todo += [(pieces == k, deeper) for k in big]
+                todo += [(box, pieces == k, deeper) for k in big]
                 break
         else:
-            markers[part] = markers.max() + 1
+            seeds += 1
+            markers[box][part] = seeds
+        progress.round()
     return watershed(-clearance, markers, mask=free)
 
 
@@ -329,8 +336,7 @@ def decompose(grid: Grid, measure: str = "runs", width: float = 4,
         raise SymregError("a door per gap needs the watershed measure (--segment watershed)")
     with progress.phase("rooms and doorways", "steps") as bar:
         if measure == "watershed":
-            rooms = watershed_rooms(grid, width, min_room)
-            bar.round()
+            rooms = watershed_rooms(grid, width, min_room, bar)
             areas, doors = _basins(grid, rooms, width, per_gap, bar)
         else:
             open_key = (narrow_by_runs(grid, width) if measure == "runs"

@@ -5,17 +5,21 @@ slivers behind furniture, gaps between two wall segments narrower than the robot
 each becomes a region without a passage, and a label or start put on one makes a world whose
 task is impossible. A robot of radius R can stand on a cell when the disc of radius R about
 its centre is free: the cell's clearance (from its centre to the nearest wall cell's edge) is
-at least R. The free space kept is what the robot's disc covers standing on such cells, each
-cell given to the nearest place it can stand; where two places it cannot move between (two
-components of the cells it can stand on) meet, at an opening narrower than the robot, their
-cells that touch become wall. So the components of the free space kept are the places the
-robot can move between.
+at least R. The free space kept is what the robot's disc covers standing on such cells. Each
+covered cell has a nearest cell to stand on; where two cells side by side have nearest
+standing cells that the robot cannot move between nearby (another component, or no way over
+standing cells within twice their distance), the discs meet from the two sides of an opening
+narrower than the robot: both cells become wall (no standing cell does), and so do the pieces
+this cuts off from every standing cell. So
+the free space kept joins only what the robot can move between, and a gap narrower than the
+robot is no shortcut.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from symreg.words import plural
 from symreg.worlds.grid import Cell, Grid
 
 
@@ -42,28 +46,48 @@ def fit_robot(grid: Grid, resolution: float, radius: float) -> Fit:
     if radius <= 0 or not free.any():
         return Fit(grid)
     clearance = ndimage.distance_transform_edt(np.pad(free, 1))[1:-1, 1:-1] - 0.5
-    stands, count = ndimage.label(free & (clearance * resolution >= radius))
-    if count:
-        far, (rows, cols) = ndimage.distance_transform_edt(stands == 0, return_indices=True)
-        place = np.where(free & (far <= radius / resolution + 0.5), stands[rows, cols], 0)
-    else:
-        place = np.zeros(free.shape, dtype=np.int32)
+    stand = free & (clearance * resolution >= radius)
+    places, _ = ndimage.label(stand)
+    far, (rows, cols) = ndimage.distance_transform_edt(~stand, return_indices=True)
+    covered = free & (far <= radius / resolution + 0.5) & stand.any()
     meets = np.zeros(free.shape, dtype=bool)
-    openings: dict[tuple[int, int], Cell] = {}      # two places -> the first cell they meet at
-    for near, beyond, dr, dc in ((place[:, :-1], place[:, 1:], 0, 1),
-                                 (place[:-1, :], place[1:, :], 1, 0)):
-        r, c = np.nonzero((near != beyond) & (near > 0) & (beyond > 0))
-        meets[r, c] = meets[r + dr, c + dc] = True
-        for a, b, x in zip(near[r, c].tolist(), beyond[r, c].tolist(), zip(r.tolist(), c.tolist())):
-            key = (min(a, b), max(a, b))
-            openings[key] = min(openings.get(key, x), x)
-    kept = (place > 0) & ~meets
+    for dr, dc in ((0, 1), (1, 0)):
+        h, w = free.shape[0] - dr, free.shape[1] - dc
+        r, c = np.nonzero(covered[:h, :w] & covered[dr:, dc:]
+                          & ((rows[:h, :w] - rows[dr:, dc:]) ** 2
+                             + (cols[:h, :w] - cols[dr:, dc:]) ** 2 > 4))
+        for x, y in zip(zip(r.tolist(), c.tolist()), zip((r + dr).tolist(), (c + dc).tolist())):
+            if _apart(stand, places, (int(rows[x]), int(cols[x])), (int(rows[y]), int(cols[y]))):
+                meets[x] = meets[y] = True
+    kept = covered & ~meets
+    parts, _ = ndimage.label(kept)
+    kept &= np.isin(parts, np.unique(parts[stand]))
     components, _ = ndimage.label(free)
-    speck = free & ~np.isin(components, np.unique(components[stands > 0]))
-    rows = tuple("".join("." if k else "@" for k in line) for line in kept.tolist())
-    return Fit(Grid(grid.name, rows, grid.path, grid.first_line),
+    speck = free & ~np.isin(components, np.unique(components[stand]))
+    openings, count = ndimage.label(meets, np.ones((3, 3), dtype=bool))
+    firsts = sorted((int(r.start), int(c.start)) for r, c in ndimage.find_objects(openings))
+    rows_text = tuple("".join("." if k else "@" for k in line) for line in kept.tolist())
+    return Fit(Grid(grid.name, rows_text, grid.path, grid.first_line),
                len(np.unique(components[speck])), int(speck.sum()),
-               int((free & ~kept & ~speck).sum()), sorted(openings.values()))
+               int((free & ~kept & ~speck & ~meets).sum()), firsts if count else [])
+
+
+def _apart(stand, places, a: Cell, b: Cell) -> bool:
+    """Whether the robot standing on ``a`` cannot reach ``b`` nearby: another component, or no
+    way over standing cells of at most twice their distance (steps of one cell, diagonals
+    too) joins them."""
+    if places[a] != places[b]:
+        return True
+    steps = 2 * max(abs(a[0] - b[0]), abs(a[1] - b[1])) + 2
+    seen, frontier = {a}, [a]
+    for _ in range(steps):
+        frontier = [n for r, c in frontier for n in ((r + i, c + j) for i in (-1, 0, 1)
+                                                     for j in (-1, 0, 1))
+                    if n not in seen and 0 <= n[0] < stand.shape[0] and 0 <= n[1] < stand.shape[1]
+                    and stand[n] and not seen.add(n)]
+        if b in seen:
+            return False
+    return True
 
 
 def describe(fit: Fit, radius: float, where) -> str | None:
@@ -71,18 +95,17 @@ def describe(fit: Fit, radius: float, where) -> str | None:
     None when nothing was removed."""
     parts = []
     if fit.specks:
-        parts.append(f"{fit.specks} speck{'s' if fit.specks != 1 else ''} of free space too "
-                     f"small for the robot ({fit.speck_cells} cells)")
+        parts.append(f"{plural(fit.specks, 'free area')} too small for it "
+                     f"({plural(fit.speck_cells, 'cell')}: specks, slivers)")
     if fit.narrow_openings:
         shown = ", ".join(where(x) for x in fit.narrow_openings[:5])
         more = len(fit.narrow_openings) - 5
-        parts.append(f"{len(fit.narrow_openings)} opening"
-                     f"{'s' if len(fit.narrow_openings) != 1 else ''} narrower than the robot "
-                     f"(at {shown}{f' and {more} more' if more > 0 else ''})")
+        parts.append(f"{plural(len(fit.narrow_openings), 'opening')} narrower than it (at "
+                     f"{shown}{f' and {more} more' if more > 0 else ''})")
     if fit.unreachable_cells:
-        parts.append(f"{fit.unreachable_cells} free cells in corners it cannot reach")
+        parts.append(f"{plural(fit.unreachable_cells, 'free cell')} in corners it cannot reach")
     if not parts:
         return None
-    return (f"a robot of radius {radius:g} m (--robot-radius) fits through the other openings; "
-            f"left out as walls: " + "; ".join(parts))
+    return (f"a robot of radius {radius:g} m (--robot-radius) fits through every other "
+            f"opening; left out as walls: " + "; ".join(parts))
 
