@@ -9,6 +9,7 @@ unless it is its whole component, and the start and every label are in one compo
 
 from __future__ import annotations
 
+import random
 from collections import deque
 from pathlib import Path
 
@@ -204,24 +205,40 @@ def test_room_map_at_a_quarter_metre_imports(tmp_path, cli):
     assert sum(a.kind == "room" for a in imported.decomposition.areas) >= 56
 
 
-@pytest.mark.parametrize("door", [0.3, 0.5, 1.0, 1.5, 2.0])
-@pytest.mark.parametrize("room", [1.0, 1.5, 2.0, 3.0, 4.0])
-def test_room_grids_at_five_centimetres(tmp_path, door, room):
-    """3 x 3 rooms of ``room`` metres with 0.5 m doorways at 0.05 m a cell, at the door width
-    ``door``: some of these 25 used to crash, now all keep the promise."""
-    pixels = room_grid(3, 3, round(room / 0.05), 10)
-    imported, _ = import_ros(write_ros(tmp_path, pixels, 0.05), door_width=door)
+@pytest.mark.parametrize("door", [0.05, 0.1, 0.15, 0.2, 0.3])
+@pytest.mark.parametrize("room", [0.0, 0.01, 0.02, 0.05, 0.1])
+def test_room_grid_at_five_centimetres(tmp_path, door, room):
+    """The 32 x 32 room grid (8 x 8 rooms of 3 cells, doorways of one) at 0.05 m a cell, at 25
+    door widths and room sizes, without the robot (its rooms are 15 cm wide): a door width of
+    0.2 m used to crash; now each keeps the promise."""
+    imported, _ = import_ros(write_ros(tmp_path, room_grid(8, 8, 3, 1), 0.05), door_width=door,
+                             min_room=room, robot_radius=0)
     keeps_the_promise(imported)
 
 
-def test_room_grid_at_half_a_metre_with_tiny_doors_and_rooms(tmp_path):
-    """A 32 x 32 room grid (rooms of 3 cells, 1.5 m; doorways of one cell, 0.5 m) at
-    ``--door-width 0.1 --min-room 0.01``: every room touching another cell to cell has a
-    passage to it, the start's room included (it used to have none: regret 0, the task
-    impossible)."""
-    pixels = room_grid(8, 8, 3, 1)
-    imported, _ = import_ros(write_ros(tmp_path, pixels, 0.5), door_width=0.1, min_room=0.01,
-                             start=(0.75, 15.75))
+def room_grid_32(seed: int) -> np.ndarray:
+    """A 32 x 32 room grid as MovingAI's room-32-32-4 is drawn: 8 x 8 rooms of 3 cells, walls
+    of one, and in 70 % of the walls between two rooms a one-cell doorway at a random place."""
+    rng = random.Random(seed)
+    pixels = np.full((33, 33), FREE, dtype=np.uint8)
+    pixels[::4, :] = WALL
+    pixels[:, ::4] = WALL
+    for k in range(1, 8):
+        for j in range(8):
+            if rng.random() < 0.7:
+                pixels[4 * k, 4 * j + 1 + rng.randrange(3)] = FREE
+            if rng.random() < 0.7:
+                pixels[4 * j + 1 + rng.randrange(3), 4 * k] = FREE
+    return pixels
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_room_grid_at_half_a_metre_with_tiny_doors_and_rooms(tmp_path, seed):
+    """Such a grid at 0.5 m a cell (rooms of 1.5 m, doorways of 0.5 m), ``--door-width 0.1
+    --min-room 0.01``: the start's room used to get no passage although the map joins it to
+    the room below (regret 0, the task impossible); now rooms that touch are joined."""
+    imported, _ = import_ros(write_ros(tmp_path, room_grid_32(seed), 0.5), door_width=0.1,
+                             min_room=0.01)
     keeps_the_promise(imported)
     dec = imported.decomposition
     start = next(i for i, a in enumerate(dec.areas) if a.name == imported.world.start)
