@@ -357,3 +357,38 @@ def test_the_front_door(tmp_path, cli):
     graph.write_text("p 3 3\ne 1 2 0.5 4\ne 2 3 1 2\ne 1 3 0.5 9\n")
     ctp = symreg.import_ctp(graph)
     assert ctp.decomposition is None and len(ctp.spec.world.regions) == 3
+
+
+# ----- real SLAM maps (maps/SOURCES.md) ----------------------------------------------------------
+ROS_MAPS = Path(__file__).resolve().parent.parent / "maps" / "ros"
+
+
+@pytest.mark.parametrize("options", [{}, {"robot_radius": 0}, {"per_gap": True},
+                                     {"segment": "discs", "door_width": 2.0}])
+@pytest.mark.parametrize("name", ["small_house", "bookstore", "turtlebot3_world"])
+def test_real_slam_maps_keep_the_promise(name, options):
+    imported, _ = import_ros(ROS_MAPS / name / "map.yaml", **options)
+    keeps_the_promise(imported)
+
+
+def test_bookstore_specks(tmp_path, cli):
+    """The AWS bookstore's SLAM map: its 81 single free pixels inside wall lines used to be 81
+    of its 89 regions; at the default robot they are left out, and a goal on one of them is
+    refused (it used to be accepted, and `solve` said the task was impossible)."""
+    path = ROS_MAPS / "bookstore" / "map.yaml"
+    r = cli("import", "ros", path, "-o", tmp_path / "w.srg")
+    assert r.code == 0 and "81 free areas too small for it (131 cells" in r.err, r.err
+    assert r.err.startswith("bookstore: 10 regions (6 rooms, 2 corridors, 2 doorways)"), r.err
+    imported, ros = import_ros(path, robot_radius=0)
+    speck = next(a for a in imported.decomposition.areas if len(a.cells) == 1)
+    x, y = ros.point_of(min(speck.cells))
+    r = cli("import", "ros", path, "--labels", f"goal={x},{y}", "-o", tmp_path / "w.srg")
+    assert r.code == 2 and "too small for the robot" in r.err, r.err
+
+
+def test_turtlebot3_world_rooms():
+    """The TurtleBot3 world (a hexagon with nine pillars): four rooms between the pillars,
+    joined through the gaps between them."""
+    imported, _ = import_ros(ROS_MAPS / "turtlebot3_world" / "map.yaml")
+    dec = imported.decomposition
+    assert [a.kind for a in dec.areas] == ["room"] * 4 and dec.doorways == 5
