@@ -363,8 +363,10 @@ def test_the_front_door(tmp_path, cli):
 ROS_MAPS = Path(__file__).resolve().parent.parent / "maps" / "ros"
 
 
-@pytest.mark.parametrize("options", [{}, {"robot_radius": 0}, {"per_gap": True},
-                                     {"segment": "discs", "door_width": 2.0}])
+@pytest.mark.parametrize("options", [{}, {"robot_radius": 0},
+                                     pytest.param({"per_gap": True}, marks=pytest.mark.slow),
+                                     pytest.param({"segment": "discs", "door_width": 2.0},
+                                                  marks=pytest.mark.slow)])
 @pytest.mark.parametrize("name", ["small_house", "bookstore", "turtlebot3_world"])
 def test_real_slam_maps_keep_the_promise(name, options):
     imported, _ = import_ros(ROS_MAPS / name / "map.yaml", **options)
