@@ -333,6 +333,8 @@ def test_import_has_limits_and_progress(tmp_path, cli, capsys):
     r = cli("import", "ros", path, "--timeout", "0.001", "-o", tmp_path / "w.srg")
     assert r.code == 2 and "the time limit of 0.001 s was reached" in r.err, r.err
     assert not (tmp_path / "w.srg").exists()
+    r = cli("import", "movingai", ROOM_MAP, "--timeout", "0.001", "-o", tmp_path / "w.srg")
+    assert r.code == 2 and "the time limit" in r.err and not (tmp_path / "w.srg").exists()
     capsys.readouterr()
     import_ros(path, progress=Progress(enabled=True))
     err = capsys.readouterr().err

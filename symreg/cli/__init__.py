@@ -322,7 +322,8 @@ def _import_movingai(args) -> int:
     _json_beside(args)
     imported = import_map(args.map, doors=args.doors, seed=args.seed, task=args.task,
                           labels=dict(args.labels), start=args.start, cell_cost=args.cell_cost,
-                          narrow=args.narrow, where_possible=not args.must)
+                          narrow=args.narrow, where_possible=not args.must,
+                          progress=Progress.for_terminal(args.quiet))
     return _write_import(args, imported, srg_text(imported))
 
 
@@ -471,6 +472,12 @@ def _import_options(g: argparse.ArgumentParser, where: str, label) -> None:
     g.add_argument("--json", action="store_true",
                    help="print the import as JSON on stdout (needs -o): sizes, labels, and each "
                         "door with the regions it joins and its cells")
+    g.add_argument("--quiet", action="store_true", help="no progress bars on stderr")
+    g.add_argument("--timeout", type=_positive, metavar="S", dest="time_limit",
+                   help="give up (exit 2, no output file) after S seconds")
+    g.add_argument("--max-memory", type=_positive, metavar="MiB",
+                   help="a limit on the resident memory of the whole process (MiB); "
+                        "reaching it is an error (exit 2, no output file)")
 
 
 def _bench(args) -> int:
@@ -694,12 +701,6 @@ def _arguments() -> argparse.ArgumentParser:
     g.add_argument("--door-per-gap", action="store_true",
                    help="a door for every gap between two rooms (default: gaps less than "
                         "the door width apart, as around furniture, share one door)")
-    g.add_argument("--quiet", action="store_true", help="no progress bars on stderr")
-    g.add_argument("--timeout", type=_positive, metavar="S", dest="time_limit",
-                   help="give up (exit 2, no output file) after S seconds")
-    g.add_argument("--max-memory", type=_positive, metavar="MiB",
-                   help="a limit on the resident memory of the whole process (MiB); "
-                        "reaching it is an error (exit 2, no output file)")
     g.set_defaults(run=_import_ros)
     g = kind.add_parser("ctp", help="a Canadian Traveller Problem graph: `p V E`, then `e u v p "
                                     "w` per edge (docs/ctp.md)")

@@ -2,34 +2,35 @@
 (``movingai.py``, ``ros.py``; the rule is also in docs/real-maps.md).
 
 A planner does not plan over thousands of cells but over rooms and the doorways between them.
-Both imports first decide which free cells are *narrow*; the rest of the rule is shared:
+Three measures find the rooms, each with a width W in cells:
 
-1. Every free cell is narrow or *open*. Two measures of narrowness, each with a width W in cells:
-   - ``runs`` (MovingAI maps): a cell is narrow when the straight free run through it, across
-     its row or down its column (ended by walls or the map's edge), is at most W cells long;
-   - ``discs`` (ROS maps, where walls are not all on the axes and furniture makes noise): a cell
-     is open when a disc wider than W, lying in free space, covers it, and every such disc
-     covering it belongs to one room (the centres of the discs, 4-connected, are the rooms'
-     seeds); so a doorway or corridor at most W wide is narrow, and so are the corners of a
-     room that no disc reaches;
-   - ``watershed`` (ROS maps of open plans, after the room segmentations of robotics: Bormann
-     et al., ICRA 2016): the free space eroded by W/2 (the cells whose clearance exceeds W/2)
-     falls apart at the openings at most W wide (a part whose discs of W/2 cover fewer than
-     ``min_room`` cells is dropped); as the erosion deepens, a part that falls apart again
-     into two or more parts of ``min_room`` cells each is replaced by them, and
-     the parts that never do are the rooms' seeds. A watershed on the clearance grows each
-     seed back over the free space, so two rooms meet at the narrowest place between them;
-     the cells of a room next to another room are narrow.
-2. The open cells, 4-connected (and, for ``discs`` and ``watershed``, of one seed), are the
-   **rooms**.
-3. The narrow cells, 4-connected (for ``watershed``: of one pair of rooms, at most W apart),
-   are *pieces*; each touches some rooms:
-   - one room: a nub, alcove, corner or dead end, merged into that room;
-   - two rooms: a **doorway** between them, whose cells go to the nearer room;
-   - none, or three and more: a **corridor**, a region of its own, with a doorway to each room
-     it touches.
-4. Two rooms joined by several doorways: the cheapest is their passage, each further one is a
-   small region of its own (kind ``doorway``) whose two passages share one door.
+- ``runs`` (MovingAI maps): a cell is narrow when the straight free run through it, across its
+  row or down its column (ended by walls or the map's edge), is at most W cells long;
+- ``discs`` (ROS maps, where walls are not all on the axes and furniture makes noise): a cell
+  is open when a disc wider than W, lying in free space, covers it, and every such disc
+  covering it belongs to one room (the centres of the discs, 4-connected, are the rooms'
+  seeds); so a doorway or corridor at most W wide is narrow, and so are the corners of a room
+  that no disc reaches;
+- ``watershed`` (ROS maps of open plans, after the room segmentations of robotics: Bormann et
+  al., ICRA 2016): the free space eroded so that it falls apart at the openings at most W wide
+  (``watershed_rooms``), split again where a deeper erosion splits a part into parts of
+  ``min_room`` cells each; a watershed on the clearance grows each seed back over the free
+  space, so two rooms meet at the narrowest place between them.
+
+For ``runs`` and ``discs``, the open cells, 4-connected (for ``discs``: of one seed), are the
+**rooms**, and the narrow cells, 4-connected, are *pieces*; each touches some rooms:
+
+- one room: a nub, alcove, corner or dead end, merged into that room;
+- two rooms: a **doorway** between them, whose cells go to the nearer room;
+- none, or three and more: a **corridor**, a region of its own, with a doorway to each room
+  it touches;
+
+two rooms (of two seeds) that touch cell to cell have a doorway there; of several doorways
+between two rooms the first is their passage, each further one is a small region of its own
+(kind ``doorway``) whose two passages share one door. For ``watershed`` each basin is a room
+and two rooms are joined where their cells touch (``_basins``): gaps closer than W are one
+doorway, and each further doorway of a pair is cut out of the two rooms the same way, where
+that keeps every room connected.
 
 Every free cell is in exactly one region, and two cells are connected in the grid iff their
 regions are connected when every door is open. A passage costs the octile length of the
@@ -337,7 +338,7 @@ def decompose(grid: Grid, measure: str = "runs", width: float = 4,
     with progress.phase("rooms and doorways", "steps") as bar:
         if measure == "watershed":
             rooms = watershed_rooms(grid, width, min_room, bar)
-            areas, doors = _basins(grid, rooms, width, per_gap, bar)
+            areas, doorways = _basins(grid, rooms, width, per_gap, bar)
         else:
             open_key = (narrow_by_runs(grid, width) if measure == "runs"
                         else narrow_by_discs(grid, width, min_room))
@@ -348,8 +349,8 @@ def decompose(grid: Grid, measure: str = "runs", width: float = 4,
     with progress.phase("passage lengths", "passages") as bar:
         if measure == "watershed":
             passages = [(a, b, _way(areas[a], areas[b], set(), weights, bar), d)
-                        for d, (_, pairs) in enumerate(doors) for a, b in pairs]
-            cells = {d: door_cells for d, (door_cells, _) in enumerate(doors)}
+                        for d, (_, pairs) in enumerate(doorways) for a, b in pairs]
+            cells = {d: doorway_cells for d, (doorway_cells, _) in enumerate(doorways)}
         else:
             passages, cells = _pieces_as_doorways(areas, links, weights, bar)
     return _name(grid, areas, passages, cells, measure, width, min_room, per_gap)
@@ -406,10 +407,11 @@ def _pieces_as_doorways(areas: list[Area], links: list[Link], weights: tuple[flo
     return passages, cells
 
 
-Door = tuple[set[Cell], list[tuple[int, int]]]   # a doorway's cells, the area pairs it joins
+Doorway = tuple[set[Cell], list[tuple[int, int]]]   # its cells, and the area pairs it joins
 
 
-def _basins(grid: Grid, rooms, width: float, per_gap: bool, bar) -> tuple[list[Area], list[Door]]:
+def _basins(grid: Grid, rooms, width: float, per_gap: bool,
+            bar) -> tuple[list[Area], list[Doorway]]:
     """``watershed``: each basin is a room (4-connected), and each free component that no seed
     reached a corridor of its own (it touches no room). Two rooms are joined where their
     cells touch: a *gap* is a 4-connected set of the cells of two rooms next to each other,
@@ -429,22 +431,26 @@ def _basins(grid: Grid, rooms, width: float, per_gap: bool, bar) -> tuple[list[A
     owner[spare > 0] = spare[spare > 0] + count - 1
     kinds = ["room"] * count + ["corridor"] * spares
     boxes = ndimage.find_objects(owner + 1)
-    doors: list[Door] = []
+    doorways: list[Doorway] = []
     for a, b, touching in _touching(rooms):
         gaps = _components(touching)
-        doorways = [[g] for g in gaps] if per_gap else _near(gaps, width)
-        doorways.sort(key=lambda group: (-sum(map(len, group)), min(min(g) for g in group)))
-        main: Door = (set().union(*doorways[0]), [(a, b)])
-        doors.append(main)
-        for group in doorways[1:]:
-            cut = [kinds.append("doorway") or len(kinds) - 1 for gap in group
-                   if _cut(owner, boxes, gap, a, b, len(kinds))]
-            if cut:
-                doors.append((set().union(*group), [p for d in cut for p in ((a, d), (d, b))]))
+        groups = [[g] for g in gaps] if per_gap else _near(gaps, width)
+        groups.sort(key=lambda group: (-sum(map(len, group)), min(min(g) for g in group)))
+        main: Doorway = (set().union(*groups[0]), [(a, b)])
+        doorways.append(main)
+        for group in groups[1:]:
+            regions = []
+            for gap in group:
+                if _cut(owner, boxes, gap, a, b, len(kinds)):
+                    regions.append(len(kinds))
+                    kinds.append("doorway")
+            if regions:
+                doorways.append((set().union(*group), [p for d in regions for p in ((a, d), (d, b))]))
             else:
                 main[0].update(*group)
         bar.round()
-    return [Area(kind, cells) for kind, cells in zip(kinds, _cells(owner + 1, len(kinds)))], doors
+    return ([Area(kind, cells) for kind, cells in zip(kinds, _cells(owner + 1, len(kinds)))],
+            doorways)
 
 
 def _touching(rooms):

@@ -18,6 +18,7 @@ import math
 from pathlib import Path
 
 from symreg.errors import FileError, SpecError, SymregError
+from symreg.runtime.progress import SILENT, Progress
 from symreg.worlds.grid import BLOCKED, PASSABLE, Cell, Decomposition, Grid, decompose
 from symreg.worlds.mapworld import Imported, srg_text as world_text, to_world
 
@@ -114,22 +115,24 @@ def choose_narrow(grid: Grid) -> int:
     return NARROW
 
 
-def decompose_map(grid: Grid, narrow: int | None = None,
-                  cell_cost: int = CELL_COST) -> Decomposition:
+def decompose_map(grid: Grid, narrow: int | None = None, cell_cost: int = CELL_COST,
+                  progress: Progress = SILENT) -> Decomposition:
     """The decomposition of a MovingAI grid (``narrow``: None chooses it from the map)."""
     if cell_cost < 1:
         raise SymregError(f"the cell cost must be at least 1 (got {cell_cost})")
     width = choose_narrow(grid) if narrow is None else narrow
-    return decompose(grid, "runs", width, (cell_cost, round(cell_cost * math.sqrt(2))))
+    return decompose(grid, "runs", width, (cell_cost, round(cell_cost * math.sqrt(2))),
+                     progress=progress)
 
 
 def import_map(path: str | Path, *, doors: int | str = "all", seed: int = 0,
                task: str = "F goal", labels: dict[str, Cell] | None = None,
                start: Cell | None = None, cell_cost: int = CELL_COST,
-               narrow: int | None = None, where_possible: bool = False) -> Imported:
+               narrow: int | None = None, where_possible: bool = False,
+               progress: Progress = SILENT) -> Imported:
     """Read, decompose and build (see ``grid.decompose`` and ``mapworld.to_world``)."""
-    return to_world(decompose_map(read_map(path), narrow, cell_cost), doors, seed, task, labels,
-                    start, where_possible)
+    return to_world(decompose_map(read_map(path), narrow, cell_cost, progress), doors, seed,
+                    task, labels, start, where_possible)
 
 
 def srg_text(imported: Imported) -> str:
