@@ -64,12 +64,12 @@ def fit_robot(grid: Grid, resolution: float, radius: float) -> Fit:
     kept &= np.isin(parts, np.unique(parts[stand]))
     components, _ = ndimage.label(free)
     speck = free & ~np.isin(components, np.unique(components[stand]))
-    openings, count = ndimage.label(meets, np.ones((3, 3), dtype=bool))
+    openings, _ = ndimage.label(meets, np.ones((3, 3), dtype=bool))
     firsts = sorted((int(r.start), int(c.start)) for r, c in ndimage.find_objects(openings))
     rows_text = tuple("".join("." if k else "@" for k in line) for line in kept.tolist())
     return Fit(Grid(grid.name, rows_text, grid.path, grid.first_line),
                len(np.unique(components[speck])), int(speck.sum()),
-               int((free & ~kept & ~speck & ~meets).sum()), firsts if count else [])
+               int((free & ~kept & ~speck & ~meets).sum()), firsts)
 
 
 def _apart(stand, places, a: Cell, b: Cell) -> bool:
@@ -78,15 +78,18 @@ def _apart(stand, places, a: Cell, b: Cell) -> bool:
     too) joins them."""
     if places[a] != places[b]:
         return True
-    steps = 2 * max(abs(a[0] - b[0]), abs(a[1] - b[1])) + 2
+    h, w = stand.shape
     seen, frontier = {a}, [a]
-    for _ in range(steps):
-        frontier = [n for r, c in frontier for n in ((r + i, c + j) for i in (-1, 0, 1)
-                                                     for j in (-1, 0, 1))
-                    if n not in seen and 0 <= n[0] < stand.shape[0] and 0 <= n[1] < stand.shape[1]
-                    and stand[n] and not seen.add(n)]
+    for _ in range(2 * max(abs(a[0] - b[0]), abs(a[1] - b[1])) + 2):
+        step = []
+        for r, c in frontier:
+            for n in ((r + i, c + j) for i in (-1, 0, 1) for j in (-1, 0, 1)):
+                if n not in seen and 0 <= n[0] < h and 0 <= n[1] < w and stand[n]:
+                    seen.add(n)
+                    step.append(n)
         if b in seen:
             return False
+        frontier = step
     return True
 
 
