@@ -300,7 +300,13 @@ def test_no_room_says_the_widest_space_and_what_to_try(tmp_path, cli):
             "-o", tmp_path / "w.srg")
     assert r.code == 0
     warning = next(line for line in r.err.splitlines() if line.startswith("warning:"))
-    assert "the widest is 1.55-1.6 m across" in warning and "try --door-width" in warning
+    assert "smaller than --min-room 2.5 m² (the widest is 1.55-1.6 m across" in warning
+    assert warning.endswith("try a smaller --min-room")
+    r = cli("import", "ros", write_ros(tmp_path, room_grid(1, 1, 32, 1), 0.05), "--door-width",
+            "2", "--min-room", "1", "-o", tmp_path / "w.srg")
+    warning = next(line for line in r.err.splitlines() if line.startswith("warning:"))
+    assert "no free space is wider than the door width 2 m" in warning, warning
+    assert "try --door-width 1.5 or less" in warning
 
 
 def test_the_image_instead_of_the_yaml(tmp_path, cli):

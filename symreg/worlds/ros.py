@@ -212,14 +212,17 @@ def no_room(ros: RosMap, door_width: float, min_room: float) -> str:
     clearance = ndimage.distance_transform_edt(np.pad(ros.grid.free_array(), 1))[1:-1, 1:-1]
     widest = int(clearance.max())
     at = ros.where(tuple(int(v) for v in np.unravel_index(clearance.argmax(), clearance.shape)))
-    across = f"{(2 * widest - 1) * ros.resolution:g}-{2 * widest * ros.resolution:g} m"
-    text = (f"no room: no free space is wider than the door width {door_width:g} m or, if it "
-            f"is, larger than --min-room {min_room:g} m² (the widest is {across} across, at "
-            f"{at})")
-    if widest >= 2:
-        return text + (f"; try --door-width {(2 * widest - 2) * ros.resolution:g} or less, or a "
-                       "smaller --min-room")
-    return text + "; at this resolution the map is too narrow for rooms: it is corridors"
+    across = f"the widest is {(2 * widest - 1) * ros.resolution:g}-" \
+             f"{2 * widest * ros.resolution:g} m across, at {at}"
+    narrower = f"--door-width {(2 * widest - 2) * ros.resolution:g} or less"
+    if widest > math.floor((max(1.0, door_width / ros.resolution) + 1) / 2):
+        return (f"no room: the free spaces wider than the door width {door_width:g} m are each "
+                f"smaller than --min-room {min_room:g} m² ({across}); try a smaller --min-room")
+    if widest < 2:
+        return (f"no room: no free space is wider than the door width {door_width:g} m "
+                f"({across}), and at this resolution none is wide enough for a room")
+    return (f"no room: no free space is wider than the door width {door_width:g} m ({across}); "
+            f"try {narrower}")
 
 
 def import_ros(path: str | Path, *, doors: int | str = "all", seed: int = 0,
