@@ -367,7 +367,8 @@ def _rooms_and_pieces(grid: Grid, open_key: dict[Cell, int]) -> tuple[list[Area]
     areas = [Area("room", comp) for comp in _components(open_key, open_key)]
     room_of = {x: i for i, area in enumerate(areas) for x in area.own}
     touching = {tuple(sorted((room_of[x], room_of[n]))) for x in room_of
-                for n in ((x[0] + 1, x[1]), (x[0], x[1] + 1)) if room_of.get(n, room_of[x]) != room_of[x]}
+                for n in ((x[0] + 1, x[1]), (x[0], x[1] + 1))
+                if room_of.get(n, room_of[x]) != room_of[x]}
     links: list[Link] = [(a, b, set()) for a, b in sorted(touching)]
     for piece in _components([x for x in grid.free_cells() if x not in open_key]):
         touching = sorted({room_of[n] for x in piece for n in _neighbours(x) if n in room_of})
@@ -419,8 +420,9 @@ def _basins(grid: Grid, rooms, width: float, per_gap: bool,
     doorway, unless ``per_gap``. The pair's largest doorway is its passage; every further
     one is cut out of the two rooms, one doorway region per gap, whose passages share the
     doorway's door. A gap whose cutting would split or empty a room, or that touches a third
-    area or is no longer connected, stays in the rooms: the pair's passage (and its door) stands for it too. So
-    the regions are connected, and regions that touch are connected through passages."""
+    area or is no longer connected, stays in the rooms: the pair's passage (and its door)
+    stands for it too. So the regions are connected, and regions that touch are connected
+    through passages."""
     import numpy as np
     from scipy import ndimage
 
@@ -439,15 +441,16 @@ def _basins(grid: Grid, rooms, width: float, per_gap: bool,
         main: Doorway = (set().union(*groups[0]), [(a, b)])
         doorways.append(main)
         for group in groups[1:]:
-            regions = []
+            regions, cut = [], set()
             for gap in group:
                 if _cut(owner, boxes, gap, a, b, len(kinds)):
                     regions.append(len(kinds))
                     kinds.append("doorway")
+                    cut |= gap
+                else:
+                    main[0].update(gap)
             if regions:
-                doorways.append((set().union(*group), [p for d in regions for p in ((a, d), (d, b))]))
-            else:
-                main[0].update(*group)
+                doorways.append((cut, [p for d in regions for p in ((a, d), (d, b))]))
         bar.round()
     return ([Area(kind, cells) for kind, cells in zip(kinds, _cells(owner + 1, len(kinds)))],
             doorways)
@@ -518,7 +521,8 @@ def _cut(owner, boxes, gap: set[Cell], a: int, b: int, new: int) -> bool:
     owner[rows, cols] = new
     nearby = {int(owner[n]) for x in mine for n in _neighbours(x)
               if 0 <= n[0] < owner.shape[0] and 0 <= n[1] < owner.shape[1]}
-    if {a, b} <= nearby <= {a, b, new, -1} and all(ndimage.label(owner[boxes[k]] == k)[1] == 1 for k in (a, b)):
+    if {a, b} <= nearby <= {a, b, new, -1} and all(
+            ndimage.label(owner[boxes[k]] == k)[1] == 1 for k in (a, b)):
         return True
     owner[rows, cols] = before
     return False

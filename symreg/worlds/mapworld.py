@@ -3,9 +3,9 @@ regions carry the task's labels, where the robot starts; the ``.srg`` text with 
 comments, and the map read back from them for plots. Both map imports build on it.
 
 The ``.srg`` written by ``srg_text`` carries the map in ``#|`` comment lines after a line
-``# grid map HxW MEASURE WIDTH [min-room N] [per-gap]`` (the decomposition is recomputed from them), and
-each door's cells in a ``# door NAME ...: cells ROW:COL-COL ...`` line; the parser ignores
-comments.
+``# grid map HxW MEASURE WIDTH [min-room N] [per-gap]`` (the decomposition is recomputed from
+them), and each door's cells in a ``# door NAME ...: cells ROW:COL-COL ...`` line; the parser
+ignores comments.
 """
 
 from __future__ import annotations
