@@ -82,12 +82,14 @@ class Grid:
         """The free cells as a boolean numpy array (for the measures that work on images)."""
         import numpy as np
 
-        return np.array([[ch in PASSABLE for ch in row] for row in self.rows], dtype=bool)
+        codes = np.frombuffer("".join(self.rows).encode("latin-1"), dtype=np.uint8)
+        return np.isin(codes, list(PASSABLE.encode())).reshape(self.height, self.width)
 
     def free_cells(self) -> list[Cell]:
         """Row-major."""
-        return [(r, c) for r in range(self.height) for c in range(self.width)
-                if self.rows[r][c] in PASSABLE]
+        import numpy as np
+
+        return list(zip(*(axis.tolist() for axis in np.nonzero(self.free_array()))))
 
     def cell_error(self, cell: Cell, message: str) -> SymregError:
         """An error at the cell's line and column of the map file, where it has one."""
@@ -95,6 +97,14 @@ class Grid:
         if self.first_line is None:
             return SymregError(message)
         return SpecError(message, self.path, r + self.first_line, c + 1, self.rows[r])
+
+
+def mask_rows(free) -> tuple[str, ...]:
+    """A boolean array of free cells as the rows of a ``Grid`` ('.' free, '@' not)."""
+    import numpy as np
+
+    codes = np.where(free, ord("."), ord("@")).astype(np.uint8)
+    return tuple(row.tobytes().decode("ascii") for row in codes)
 
 
 # ----- narrowness --------------------------------------------------------------------------------

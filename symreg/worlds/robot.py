@@ -20,7 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from symreg.words import plural
-from symreg.worlds.grid import Cell, Grid
+from symreg.worlds.grid import Cell, Grid, mask_rows
 
 
 @dataclass(frozen=True)
@@ -66,8 +66,7 @@ def fit_robot(grid: Grid, resolution: float, radius: float) -> Fit:
     speck = free & ~np.isin(components, np.unique(components[stand]))
     openings, _ = ndimage.label(meets, np.ones((3, 3), dtype=bool))
     firsts = sorted((int(r.start), int(c.start)) for r, c in ndimage.find_objects(openings))
-    rows_text = tuple("".join("." if k else "@" for k in line) for line in kept.tolist())
-    return Fit(Grid(grid.name, rows_text, grid.path, grid.first_line),
+    return Fit(Grid(grid.name, mask_rows(kept), grid.path, grid.first_line),
                len(np.unique(components[speck])), int(speck.sum()),
                int((free & ~kept & ~speck & ~meets).sum()), firsts)
 

@@ -20,7 +20,7 @@ from pathlib import Path
 
 from symreg.errors import FileError, SpecError, SymregError
 from symreg.runtime.progress import SILENT, Progress
-from symreg.worlds.grid import Cell, Decomposition, Grid, decompose
+from symreg.worlds.grid import Cell, Decomposition, Grid, decompose, mask_rows
 from symreg.worlds.mapworld import Imported, srg_text as world_text, to_world
 from symreg.worlds.robot import describe, fit_robot
 
@@ -183,7 +183,7 @@ def _occupancy(image: Path, at, error, negate: bool, mode: str, occupied: float,
     is_free = known & (p < free)
     if unknown == "free":
         is_free |= ~(known & (p > occupied))
-    return tuple("".join(".@"[0 if f else 1] for f in row) for row in is_free.tolist())
+    return mask_rows(is_free)
 
 
 def decompose_ros(ros: RosMap, door_width: float = DOOR_WIDTH, min_room: float = MIN_ROOM,
@@ -241,7 +241,7 @@ def import_ros(path: str | Path, *, doors: int | str = "all", seed: int = 0,
     ros = replace(image, grid=fit.grid, image=image.grid)
     cells = {name: ros.free_cell(point, f"label {name}") for name, point in (labels or {}).items()}
     first = ros.free_cell(start, "start") if start is not None else None
-    if not ros.grid.free_cells():
+    if not ros.grid.free_array().any():
         raise SymregError(f"{ros.yaml_path}: the map has no free space a robot of radius "
                           f"{robot_radius:g} m fits in (--robot-radius)")
     dec = decompose_ros(ros, door_width, min_room, segment, per_gap, progress)
