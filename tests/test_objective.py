@@ -64,3 +64,19 @@ def test_reorder_reaches_the_symbolic_engine_the_search_gives_way_to(cli, srg_fi
             nodes[engine, bool(reorder)] = json.loads(out.out)["bdd_nodes"]
     assert nodes["search", True] == nodes["symbolic", True]
     assert nodes["search", False] == nodes["symbolic", False]
+
+
+def test_every_import_owes_the_task_where_possible_unless_told():
+    """One default, stated once (``symreg.worlds.WHERE_POSSIBLE``), for every import in Python
+    and on the command line (``--must`` owes the task everywhere)."""
+    import inspect
+
+    from symreg.cli.arguments import parser
+    from symreg.worlds import WHERE_POSSIBLE, ctp, imports, mapworld, movingai, ros
+    for function in (movingai.import_map, ros.import_ros, ctp.to_world, mapworld.to_world,
+                     imports.import_ctp):
+        default = inspect.signature(function).parameters["where_possible"].default
+        assert default is WHERE_POSSIBLE, function.__qualname__
+    for kind in ("movingai", "ros", "ctp"):
+        args = parser().parse_args(["import", kind, "x"])
+        assert (not args.must) is WHERE_POSSIBLE

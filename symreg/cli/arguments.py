@@ -200,6 +200,13 @@ def _ros(kind) -> None:
                         "(cells covered by discs wider than the door width)")
     g.add_argument("--unknown", choices=("wall", "free"), default="wall",
                    help="what unknown cells are (default wall)")
+    g.add_argument("--robot-radius", type=float, default=0.1, metavar="M",
+                   help="the robot's radius in metres (default 0.1, a TurtleBot3 Burger): free "
+                        "space it cannot stand in (specks) and openings narrower than it are "
+                        "left out, and the import names them; 0 keeps every free cell")
+    g.add_argument("--door-per-gap", action="store_true",
+                   help="a door for every gap between two rooms (default: gaps less than "
+                        "the door width apart, as around furniture, share one door)")
     g.set_defaults(run=ros_command)
 
 
@@ -279,6 +286,17 @@ def _import_options(g: argparse.ArgumentParser, where: str, label) -> None:
     g.add_argument("--json", action="store_true",
                    help="print the import as JSON on stdout (needs -o): sizes, labels, and each "
                         "door with the regions it joins and its cells")
+    _limits(g)
+
+
+def _limits(p: argparse.ArgumentParser) -> None:
+    """What every long command takes: no progress bars, a hard time and memory limit."""
+    p.add_argument("--quiet", action="store_true", help="no progress bars on stderr")
+    p.add_argument("--timeout", type=_positive, metavar="S",
+                   help="give up (exit 2, no output file) after S seconds")
+    p.add_argument("--max-memory", type=_positive, metavar="MiB",
+                   help="a limit on the resident memory of the whole process (MiB); "
+                        "reaching it is an error (exit 2, no output file)")
 
 
 def _engine_options(p: argparse.ArgumentParser, method: bool = True) -> None:
@@ -300,9 +318,7 @@ def _engine_options(p: argparse.ArgumentParser, method: bool = True) -> None:
     p.add_argument("--backend", choices=("cudd", "autoref"), default="cudd",
                    help="BDD package of the symbolic engine")
     p.add_argument("--json", action="store_true", help="print JSON")
-    p.add_argument("--quiet", action="store_true", help="no progress bars on stderr")
-    p.add_argument("--timeout", type=_positive, metavar="S",
-                   help="give up (exit 2, no output file) after S seconds")
+    _limits(p)
     p.add_argument("--time-limit", type=_positive, metavar="S",
                    help="anytime: after S seconds, the best strategy found (exit 0), its regret "
                         "proven at most what is printed and the least regret at least the "
@@ -310,8 +326,5 @@ def _engine_options(p: argparse.ArgumentParser, method: bool = True) -> None:
     p.add_argument("--gap", type=_gap, metavar="G",
                    help="anytime: stop once (regret - lower bound) / regret is at most G (a "
                         "fraction: 0.05)")
-    p.add_argument("--max-memory", type=_positive, metavar="MiB",
-                   help="a limit on the resident memory of the whole process (MiB); "
-                        "reaching it is an error (exit 2, no output file)")
     p.add_argument("--reorder", action="store_true",
                    help="CUDD's dynamic variable reordering (fewer nodes, usually slower)")

@@ -8,6 +8,8 @@ import sys
 from pathlib import Path
 
 from symreg.errors import SymregError
+from symreg.runtime import deadline
+from symreg.runtime.progress import Progress
 from symreg.cli.common import EXIT_OK, write_text
 
 
@@ -17,7 +19,8 @@ def movingai_command(args) -> int:
     _json_beside(args)
     imported = import_map(args.map, doors=args.doors, seed=args.seed, task=args.task,
                           labels=dict(args.labels), start=args.start, cell_cost=args.cell_cost,
-                          narrow=args.narrow, where_possible=not args.must)
+                          narrow=args.narrow, where_possible=not args.must,
+                          progress=Progress.for_terminal(args.quiet))
     return _write_import(args, imported, srg_text(imported))
 
 
@@ -29,7 +32,9 @@ def ros_command(args) -> int:
                                labels=dict(args.labels), start=args.start,
                                door_width=args.door_width, min_room=args.min_room,
                                unknown=args.unknown, where_possible=not args.must,
-                               segment=args.segment)
+                               segment=args.segment, robot_radius=args.robot_radius,
+                               per_gap=args.door_per_gap,
+                               progress=Progress.for_terminal(args.quiet))
     return _write_import(args, imported, srg_text(imported, ros))
 
 
@@ -42,6 +47,7 @@ def _json_beside(args) -> None:
 
 def _write_import(args, imported, text: str) -> int:
     """The world (file or stdout), its picture, and the summary and notes on stderr."""
+    deadline.finished()
     if args.plot:
         from symreg.outputs.plot import plot_decomposition
         plot_decomposition(imported.decomposition, args.plot,

@@ -20,6 +20,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from symreg.worlds import WHERE_POSSIBLE
 from symreg.automaton import TaskError, translate
 from symreg.errors import FileError, SpecError, SymregError
 from symreg.model import Door, Edge, Region, World
@@ -149,7 +150,7 @@ def vertex(i: int) -> str:
     return f"v{i}"
 
 
-def to_world(graph: Graph, task: str = "F " + GOAL, where_possible: bool = True,
+def to_world(graph: Graph, task: str = "F " + GOAL, where_possible: bool = WHERE_POSSIBLE,
              rescue: int | str | None = None) -> World:
     """The graph as a world (see the module doc); ``rescue``: the cost of an always-open
     passage between start and goal, or "sum" for every edge's cost together (through a region

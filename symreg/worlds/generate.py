@@ -471,7 +471,8 @@ def generate(family: str, size, doors: int, seed: int = 0) -> World:
         return building(size, doors, seed)
     if family == "movingai":
         from symreg.worlds.movingai import find_map, import_map
-        return import_map(find_map(size), doors=doors, seed=seed).world
+        return import_map(find_map(size), doors=doors, seed=seed,   # owed as the bench says
+                          where_possible=False).world
     if family == "delaunay":
         from symreg.worlds.ctp import to_world
         return to_world(delaunay(size, doors / 100, seed))
