@@ -69,9 +69,9 @@ class Game(Interval):
         walks up from the lower bound while its steps are few; a long walk (the regret far
         above L, as where no passage is sure) gallops, then bisects between the proven bounds
         (docs/bench/decisions.md, "Thresholds that gallop"). An anytime search (``stop``,
-        ``test_limit`` or ``gap`` set) first tests the ``ceiling`` where no strategy is proven
-        yet (the first strategy it finds, as good as any for a start: an incumbent), walks
-        fewer steps, and may end early with the proven lower bound, ``stopped`` saying why
+        ``test_limit`` or ``gap`` set) walks fewer steps (they raise the lower bound cheaply),
+        then tests the ``ceiling`` where no strategy is proven yet (the first strategy it finds,
+        as good as any for a start: an incumbent), and may end early with the proven lower bound, ``stopped`` saying why
         (``root_upper`` is then what the remembered moves prove)."""
         anytime = self.stop is not None or self.test_limit is not None or gap is not None
         lo, hi = max(self.lower(v) for v in roots), INF
@@ -79,10 +79,10 @@ class Game(Interval):
         while lo < hi:
             if anytime and self._close_enough(roots, lo, min(hi, self.root_upper(roots)), gap):
                 break
-            if anytime and walked == 0 and self.root_upper(roots) == INF:
-                b = self.ceiling()
-            elif walked < walk:
+            if walked < walk:
                 b = lo
+            elif anytime and hi == INF and self.root_upper(roots) == INF:
+                b = self.ceiling()
             elif hi == INF:
                 b, step = lo + step, 2 * step
             else:
