@@ -7,6 +7,7 @@ import json
 import signal
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from lark.exceptions import VisitError
@@ -72,7 +73,8 @@ def test_the_alarm_waits_until_an_import_is_over(tmp_path, monkeypatch, capsys):
     def importing() -> int:
         try:
             import slow_module
-            print("complete:", slow_module.complete)
+            # one write: the alarm held back by the import may fire at the next bytecode
+            sys.stdout.write(f"complete: {slow_module.complete}\n")
             while True:
                 pass
         except ResourceLimit as limit:
@@ -91,3 +93,18 @@ def test_the_alarm_comes_out_of_lark_as_the_limit(monkeypatch):
     monkeypatch.setattr(parser, "_parser", building)
     with pytest.raises(ResourceLimit, match="limit"):
         parser.parse("region a\n")
+
+
+def test_the_timeout_covers_encoding_the_strategy_file(cli, tmp_path, monkeypatch):
+    """Encoding a strategy file may take as long as the solve: it runs within --timeout, and
+    a timeout there leaves no file (only writing and printing come after)."""
+    import time
+
+    import symreg.cli.solve
+    real = symreg.cli.solve.dumps
+    monkeypatch.setattr(symreg.cli.solve, "dumps",
+                        lambda *a: time.sleep(5) or real(*a))
+    out = tmp_path / "s.json"
+    spec = Path(__file__).resolve().parents[1] / "specs" / "motivating.srg"
+    run = cli("solve", spec, "--timeout", "1.5", "-o", out, "--quiet")
+    assert run.code == 2 and "time limit" in run.err and not out.exists()
