@@ -71,7 +71,9 @@ class Solver:
         what is proven (``Certificate``)."""
         method = check_method(method, self.spec.world)
         tie_break = check_tie_break(method, tie_break)
-        limits = check_limits(limits) if method == "exact" else None
+        limits = check_limits(limits)
+        if method != "exact":     # the gap is the least regret's
+            limits = None
         chosen = self._for(method, tie_break)
         engine = self.built(chosen.engine)
         try:

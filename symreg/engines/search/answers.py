@@ -17,7 +17,10 @@ from symreg.engines.search.strategy import SearchStrategy
 from symreg.pipeline import expected
 from symreg.result import Certificate, Evaluation, ExpectedCost, Solution
 
+
 class Answers:
+    """The answers above, for ``SearchEngine`` (its arena, roots, world, phases, progress)."""
+
     def _end(self, limits: Limits, start: float, share: float) -> Optional[float]:
         """When ``share`` of an anytime solve's seconds (counted from before the bounds were
         built) is over, or None without a time limit."""
