@@ -300,7 +300,8 @@ def test_few_doors_keep_the_labels_reachable():
     symbolic = SymbolicEngine(spec).solve("exact")
     assert explicit.winnable and symbolic.winnable
     assert explicit.evaluation.regret == symbolic.evaluation.regret
-    everything = import_map(MAPS / "den101d.map", doors="all", task="F exit")
+    everything = import_map(MAPS / "den101d.map", doors="all", task="F exit",
+                            where_possible=False)     # owed everywhere: said unreachable
     assert not everything.labels_reachable and "cannot be reached" in everything.summary()
 
 
@@ -512,7 +513,7 @@ def test_fewer_doors_are_a_subset_of_more():
 
 
 def test_import_is_where_possible_unless_must(tmp_path):
-    assert import_map(MAPS / "den101d.map", where_possible=True).world.where_possible
+    assert import_map(MAPS / "den101d.map").world.where_possible     # the default
     text = srg_text(import_map(MAPS / "den101d.map", where_possible=True))
     assert 'where possible' in text and parse(text).world.where_possible
-    assert not import_map(MAPS / "den101d.map").world.where_possible
+    assert not import_map(MAPS / "den101d.map", where_possible=False).world.where_possible

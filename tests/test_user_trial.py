@@ -165,7 +165,8 @@ def test_the_symbolic_engine_decides_an_unwinnable_world_without_the_attractor(m
     from symreg.worlds.movingai import import_map, srg_text
     from symreg.engines.search import SearchEngine
     spec = parse(srg_text(import_map(MAPS / "room-64-64-8.map", doors="all", seed=0,
-                                     task="F p1", labels={"p1": (50, 50)})), "all.srg")
+                                     task="F p1", labels={"p1": (50, 50)},
+                                     where_possible=False)), "all.srg")
     assert not spec.world.where_possible
 
     def no_attractor(*args, **kwargs):
