@@ -170,6 +170,7 @@ class Comparison:
                 "failed_named_environments": self.failed_named,
                 "claimed_regret": s.get("claimed_regret"),
                 **({"expected_cost": s["expected_cost"]} if "expected_cost" in s else {}),
+                **{k: s[k] for k in ("optimal", "lower_bound", "gap") if k in s},
                 "seconds": round(self.seconds, 4), "run_seconds": round(self.run_seconds, 4)}
 
 

@@ -144,3 +144,14 @@ def test_the_page_of_an_anytime_strategy_says_it_is_not_proven_least(cli, srg_fi
     values = page_data(parse(spec_path.read_text(), str(spec_path)), read(strategy))["values"]
     assert (values["optimal"], values["lower_bound"]) == (answer["optimal"], answer["lower_bound"])
     assert "not proven least" in page.read_text()
+
+
+def test_compare_shows_what_an_anytime_row_proves():
+    from symreg.api import compare
+    from symreg.outputs.report import format_comparison
+    spec = as_spec(to_world(delaunay(7, seed=1)))
+    rows = [r.to_json() for r in compare(spec, methods=["exact", "worst-case"], gap=0.99)]
+    exact, planner = rows
+    assert exact["lower_bound"] <= exact["regret"] and "optimal" not in planner
+    table = format_comparison(rows)
+    assert (f"<= {exact['regret']} (>= {exact['lower_bound']})" in table) == (not exact["optimal"])

@@ -122,7 +122,7 @@ def comparison_table(rows: list[dict], unfinished=()) -> tuple[list[list[str]], 
               *(["expected cost"] if expected else []), "failures", "seconds", "of which runs"]
     table = [header]
     for j in rows:
-        table.append([j["method"], _cell(j["regret"]), _cell(j["worst_case_cost"]),
+        table.append([j["method"], _regret_cell(j), _cell(j["worst_case_cost"]),
                       _cell(j["best_case_cost"]), _cell(j["mean_cost"]),
                       *([_cell(j.get("expected_cost"), "{:.3f}")] if expected else []),
                       failures_cell(j), f"{j['seconds']:.3f}", f"{j.get('run_seconds', 0):.3f}"])
@@ -136,6 +136,9 @@ def comparison_table(rows: list[dict], unfinished=()) -> tuple[list[list[str]], 
     if expected:
         notes.append("expected cost: over every world, each door closed independently with its "
                      "probability")
+    if any(j.get("optimal") is False for j in rows):
+        notes.append("<= U (>= L): an anytime answer, its regret proven at most U and the least "
+                     "regret proven at least L")
     if unfinished:
         notes.append(f"stopped by the time limit: {unfinished[0]} did not finish"
                      + (f"; {', '.join(unfinished[1:])} did not start" if unfinished[1:] else ""))
@@ -146,6 +149,12 @@ def comparison_table(rows: list[dict], unfinished=()) -> tuple[list[list[str]], 
     if ties:
         notes.append("tie-break: " + "; ".join(f"{t} for {', '.join(m)}" for t, m in ties.items()))
     return table, notes
+
+
+def _regret_cell(j: dict) -> str:
+    if j.get("optimal") is False:
+        return f"<= {_cell(j['regret'])} (>= {j['lower_bound']})"
+    return _cell(j["regret"])
 
 
 def format_summary(s: dict) -> str:
