@@ -3,7 +3,7 @@ reveal pluggable (``outcome``): the actual world (``play``), the outcome that ke
 witness), one that keeps the strategy outside where it surely succeeds (how it fails). The
 engines' runs and witnesses walk here. Other walks differ in what they follow: a saved strategy
 file is walked by its controller (``strategy.execute``, no engine needed), and a table strategy's
-BDD follows every reveal at once (``engine.relation_by_play``)."""
+BDD follows every reveal at once (``engines.base.relation_by_play``)."""
 
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
 """The symbolic engine: every method on value-layered BDD sets, never enumerating the arena or
-the environments (where ``--engine auto`` runs it: ``auto.py``)."""
+the environments (where ``--engine auto`` runs it: ``pipeline/pick.py``)."""
 
 from __future__ import annotations
 
