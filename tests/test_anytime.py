@@ -25,7 +25,7 @@ from symreg.language.parser import parse
 from symreg.language.printer import to_srg
 from symreg.worlds.ctp import to_world
 from symreg.worlds.generate import as_spec, delaunay
-from test_ctp import _random_graph
+from helpers import random_graph as _random_graph
 from worlds import worlds
 
 

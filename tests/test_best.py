@@ -17,18 +17,8 @@ from symreg.worlds.generate import as_spec, patterns, rooms
 from symreg.language.parser import parse
 from symreg.language.printer import to_srg
 from symreg.engines.symbolic import SymbolicEngine
+from helpers import binds
 from worlds import BINDING, shortcut_world, worlds
-
-
-def binds(engine: SymbolicEngine) -> bool:
-    """The winning-move restriction binds: B(K) is above the distance from the start over the
-    passages some completion of K has, for some K."""
-    enc, bdd = engine.enc, engine.bdd
-    xq = list(enc.layout.x + enc.layout.q)
-    start = engine.start_vertex()
-    return any(engine.best.at(c) != bdd.exist(xq, engine.optimistic.at(c) & start)
-               & enc.invariant_knowledge
-               for c in set(engine.best.values) | set(engine.optimistic.values))
 
 
 def check_best(spec) -> bool:
@@ -64,3 +54,15 @@ def test_best_response_at_every_knowledge_where_the_restriction_binds():
               for seed in range(30)]
     seen = [check_best(spec) for spec in specs]
     assert seen.count(True) >= 4 and seen.count(False) >= 10, seen
+
+
+def test_trap_regret_is_exact():
+    """In `trap` the best response never enters the room (it could be stuck there), so it
+    costs 10 in every world and the safe strategy has regret 0; the optimistic B would
+    claim 2 and regret 8."""
+    spec = parse(BINDING["trap"], "trap.srg")
+    engine = SymbolicEngine(spec)
+    assert binds(engine)
+    solution = engine.solve("exact")
+    assert solution.evaluation.regret == 0
+    assert solution.evaluation.worst_case_cost == 10

@@ -13,6 +13,7 @@ import random
 
 import pytest
 
+from helpers import MOTIVATING, random_graph
 from symreg.api import make_engine, solve
 from symreg.worlds.ctp import Graph, GraphEdge, graph_text, parse_graph, to_world
 from symreg.errors import SpecError, SymregError
@@ -303,13 +304,6 @@ def test_the_tie_break_is_never_worse_than_the_searchs_own_strategy():
 
 
 # ----- the expected cost -----------------------------------------------------------------------
-def _random_graph(rng: random.Random, nodes: int) -> Graph:
-    pairs = [(u, v) for u in range(1, nodes + 1) for v in range(u + 1, nodes + 1)]
-    chosen = sorted(rng.sample(pairs, min(len(pairs), rng.randint(nodes, nodes + 2))))
-    return Graph("g", nodes, tuple(GraphEdge(u, v, rng.choice((0.0, 0.2, 0.5, 0.9)),
-                                             rng.randint(1, 9)) for u, v in chosen))
-
-
 def _probability(world, actual) -> float:
     return math.prod(d.p_closed if v == CLOSED else 1 - d.p_closed
                      for d, v in zip(world.doors, actual))
@@ -337,7 +331,7 @@ def test_expected_cost_is_the_average_over_environments(engine, rescue):
     rng = random.Random(27)
     branching = stopped = 0
     for _ in range(12):
-        world = to_world(_random_graph(rng, rng.randint(3, 5)),
+        world = to_world(random_graph(rng, rng.randint(3, 5)),
                          rescue=rng.randint(10, 25) if rescue else None)
         spec = as_spec(world)
         eng = make_engine(spec, engine)
@@ -386,7 +380,7 @@ def test_a_run_that_stops_counts_its_cost_so_far():
     rng = random.Random(3)
     stopped = 0
     for _ in range(15):
-        world = to_world(_random_graph(rng, rng.randint(3, 6)))
+        world = to_world(random_graph(rng, rng.randint(3, 6)))
         spec = as_spec(world)
         strategy = ReplanOrStop(world)
         expected = expected_cost(world, spec.automaton, strategy, seconds=math.inf)
@@ -414,7 +408,7 @@ def test_no_expected_cost_past_the_budget_or_without_probabilities(cli, tmp_path
     assert out["expected_cost"] is None and out["expected_cost_reason"] == \
         "door e1 has no probability"
     # no probability at all: not reported
-    out = json.loads(cli("solve", "specs/motivating.srg", "--json", "--quiet").out)
+    out = json.loads(cli("solve", MOTIVATING, "--json", "--quiet").out)
     assert "expected_cost" not in out
     r = cli("solve", path, "--quiet")
     assert "expected cost not computed: door e1 has no probability" in r.out
@@ -432,4 +426,4 @@ def test_compare_sets_the_expected_costs_side_by_side(cli, tmp_path):
         assert row["expected_cost"] == pytest.approx(solution.expected.value)
     table = cli("compare", path, "--methods", "exact,optimistic", "--quiet").out
     assert "| expected cost |" in table and "each door closed independently" in table
-    assert "expected cost" not in cli("compare", "specs/motivating.srg", "--quiet").out
+    assert "expected cost" not in cli("compare", MOTIVATING, "--quiet").out

@@ -9,8 +9,7 @@ engine and a backend, so pytest shows ``TestExplicit``, ``TestSymbolicCudd`` and
 
 Only the public interface is used: ``make_engine``, ``engine.solve``, ``engine.run``,
 ``engine.best_response_cost`` and ``solution.to_json``. The differential tests on random worlds
-(every engine against the explicit one and the brute force) are in test_engines.py and
-test_explicit.py.
+(every engine against the explicit one and the brute force) are in test_differential.py.
 
 How the values below are derived (docs/design.md): B(t), the best response in a world t, is
 the least cost in t of a strategy that wins in *every* world (eq. 6: min over Stra_phi), and a
@@ -26,10 +25,10 @@ import pytest
 
 from symreg.language.parser import load, parse
 from symreg.api import METHODS, make_engine
+from helpers import FIREFIGHTING, MOTIVATING
 from worlds import BINDING, SECOND_ROUTE, TRAP, TWO_DOORS
 
-SPECS = Path(__file__).resolve().parent.parent / "specs"
-MOTIVATING, FIREFIGHTING_SPEC = SPECS / "motivating.srg", SPECS / "firefighting.srg"
+FIREFIGHTING_SPEC = FIREFIGHTING
 CLOSED, OPEN = 0, 1
 
 # Not winnable: the only way to the target is a door, so in the world where it is closed no

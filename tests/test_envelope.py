@@ -15,7 +15,7 @@ from symreg.language.parser import parse
 from symreg.language.printer import to_srg
 from symreg.engines.symbolic import SymbolicEngine
 from symreg.engines.symbolic.envelope import envelope
-from test_engines import outcome, reached
+from helpers import outcome, reached
 from worlds import BINDING, shortcut_world, worlds
 
 TIE_BREAKS = ("none", "worst-case", "best-case")

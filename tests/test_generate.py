@@ -19,7 +19,7 @@ from symreg.model import World
 from symreg.language.parser import load, parse
 from symreg.language.printer import to_srg
 from symreg.engines.symbolic import SymbolicEngine
-from test_best import binds
+from helpers import binds
 
 CITIES = [(2, 0, 0), (2, 1, 3), (3, 2, 0), (3, 4, 1), (4, 5, 2), (5, 16, 0), (6, 10, 7)]
 ROOMS = [(1, 0, 0), (1, 3, 1), (3, 4, 0), (4, 6, 2), (5, 15, 3)]

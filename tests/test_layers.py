@@ -3,15 +3,13 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
 from symreg.language.parser import load
 from symreg.engines.symbolic import SymbolicEngine
 from symreg.engines.symbolic.layers import extract, value_layers
 
-MOTIVATING = Path(__file__).resolve().parent.parent / "specs" / "motivating.srg"
+from helpers import MOTIVATING
 
 
 @pytest.fixture(scope="module")

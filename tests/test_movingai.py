@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import json
 from collections import deque
 from pathlib import Path
 
@@ -16,7 +17,7 @@ from symreg.worlds.generate import as_spec
 from symreg.worlds.grid import Grid
 from symreg.worlds.mapworld import embedded_map, to_world
 from symreg.worlds.movingai import decompose_map as decompose, import_map, parse_map, read_map, srg_text
-from symreg.language.parser import parse
+from symreg.language.parser import load, parse
 from symreg.engines.symbolic import SymbolicEngine
 
 MAPS = Path(__file__).resolve().parent.parent / "maps"
@@ -516,3 +517,27 @@ def test_import_is_where_possible_unless_must(tmp_path):
     text = srg_text(import_map(MAPS / "den101d.map", where_possible=True))
     assert 'where possible' in text and parse(text).world.where_possible
     assert not import_map(MAPS / "den101d.map").world.where_possible
+
+
+def test_an_imports_json_gives_each_doors_place(cli, tmp_path):
+    import re
+    world = tmp_path / "den.srg"
+    r = cli("import", "movingai", MAPS / "den101d.map", "--doors", "3", "--task", "F p1",
+            "--labels", "p1=20,20", "-o", world, "--json")
+    assert r.code == 0, r.err
+    data = json.loads(r.out)
+    assert data["unknown_doors"] == len(data["doors"]) == 3
+    assert data["labels"] == {"p1": [next(x.name for x in load(world).world.regions
+                                          if "p1" in x.labels)]}
+    comments = {m[0]: (m[1].split(" <-> "), m[2]) for m in re.findall(
+        r"^# door (\S+) \((.*)\): cells (.*)$", world.read_text(), re.M)}
+    assert set(comments) == {d["name"] for d in data["doors"]}
+    for door in data["doors"]:
+        joins, runs = comments[door["name"]]
+        assert door["joins"] == joins and " ".join(
+            f"{r}:{a}" + (f"-{b}" if b > a else "") for r, a, b in door["cells"]) == runs
+        row, col = map(int, re.fullmatch(r"d_r(\d+)_c(\d+)", door["name"]).groups())
+        assert any(r == row and a <= col <= b for r, a, b in door["cells"])   # named so
+    refused = cli("import", "movingai", MAPS / "den101d.map", "--json")
+    assert refused.code == 2 and refused.out == "" and "give -o WORLD.srg" in refused.err
+

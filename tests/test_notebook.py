@@ -15,7 +15,7 @@ import symreg
 from symreg.outputs.report import format_comparison, format_run, format_solution
 
 ROOT = Path(__file__).resolve().parent.parent
-MOTIVATING = ROOT / "specs" / "motivating.srg"
+from helpers import MOTIVATING  # noqa: E402
 QUICKSTART = ROOT / "examples" / "quickstart.ipynb"
 PNG = b"\x89PNG\r\n\x1a\n"
 

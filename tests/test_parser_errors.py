@@ -15,22 +15,7 @@ from symreg.language import parser
 from symreg.errors import SpecError
 from symreg.language.parser import parse
 
-MOTIVATING = """\
-world motivating
-region r0 : base
-region r1, r2, r3, r4
-region r5 : target
-start r0
-edge r0 <-> r1 cost 3
-edge r1 <-> r3 cost 3
-edge r3 <-> r4 cost 2
-edge r4 <-> r5 cost 2
-edge r0 <-> r2 cost 1
-door wall : r2 -> r5 cost 2        # the possible wall between r2 and r5, seen from r2
-task "F target"
-environment no_wall { wall open }
-environment wall { wall closed }
-"""
+from helpers import MOTIVATING
 
 
 def shown(line: str) -> str:
@@ -166,7 +151,7 @@ def test_door_named_like_region(expect_error):
 
 def test_environment_may_share_a_door_name():
     """The motivating example names an environment `wall` like its door: it must parse."""
-    spec = parse(MOTIVATING, "motivating.srg")
+    spec = parse(MOTIVATING.read_text(encoding="utf-8"), "motivating.srg")
     assert [e.name for e in spec.world.environments] == ["no_wall", "wall"]
     assert [d.name for d in spec.world.doors] == ["wall"]
 

@@ -15,24 +15,10 @@ from symreg.language.parser import load, parse
 from symreg.result import Run
 from symreg.api import assigned_environment, compare, simulate
 
-FIREFIGHTING = Path(__file__).resolve().parent.parent / "specs" / "firefighting.srg"
+from helpers import FIREFIGHTING, MOTIVATING
 
-NO_COORDINATES = """\
-world plain
-region r0 : base
-region r1, r2, r3, r4
-region r5 : target
-start r0
-edge r0 <-> r1 cost 3
-edge r1 <-> r3 cost 3
-edge r3 <-> r4 cost 2
-edge r4 <-> r5 cost 2
-edge r0 <-> r2 cost 1
-door wall : r2 -> r5 cost 2
-task "F target"
-environment no_wall { wall open }
-environment wall { wall closed }
-"""
+# the motivating example has no coordinates: its layout is computed
+NO_COORDINATES = MOTIVATING.read_text(encoding="utf-8")
 
 
 def png_size(path: Path) -> tuple[int, int]:

@@ -17,6 +17,7 @@ from hypothesis import strategies as st
 from symreg.engines.base import EngineOptions
 from symreg.worlds.generate import city
 from symreg.language.printer import to_srg
+from helpers import MOTIVATING
 from worlds import shortcut_world
 
 MESSAGE = re.compile(r"^\S+:\d+:\d+: error: .+\n    .*\n    *\^\n$|^[^\n]+\n$")
@@ -253,9 +254,8 @@ def test_every_output_option_is_declared():
 def test_two_outputs_of_one_command_differ_and_plots_are_png(cli, tmp_path):
     result = cli("bench", "-o", tmp_path / "runs.md")     # the CSV and its .md table
     assert result.code == 2 and "refusing to write" in result.err
-    spec = Path(__file__).resolve().parent.parent / "specs" / "motivating.srg"
     plot = tmp_path / "run.svg"
-    result = cli("simulate", spec, "--env", "wall", "--plot", plot, "--quiet")
+    result = cli("simulate", MOTIVATING, "--env", "wall", "--plot", plot, "--quiet")
     assert result.code == 2 and "--plot writes .png files" in result.err
     assert not plot.exists()
 
@@ -267,3 +267,12 @@ def test_top_level_help_speaks_to_users(cli, capsys):
     description = text.split("\n\n")[1]
     assert description.startswith("Minimum-regret strategies for a robot")
     assert "argument parsing" not in text and "library call" not in text
+
+
+def test_a_missing_world_file_has_no_position(cli, tmp_path):
+    missing = tmp_path / "doesnotexist.srg"
+    for command in (("check", missing), ("solve", missing), ("simulate", missing, "--env", "a")):
+        r = cli(*command)
+        assert r.code == 2 and r.out == ""
+        assert r.err == f"{missing}: error: cannot read the file: No such file or directory\n"
+

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import shutil
-from pathlib import Path
 
 import pydot
 import pytest
@@ -20,10 +19,10 @@ from symreg.strategy import (Controller, ControllerError, content_digest, dumps,
                              from_nodes, read, to_nodes)
 from symreg.engines.symbolic import SymbolicEngine
 from symreg.bdd.backend import Backend
-from worlds import worlds
+from helpers import MOTIVATING, SPECS
+from worlds import BINDING, worlds
 
-SPECS = sorted(Path(__file__).resolve().parent.parent.joinpath("specs").glob("*.srg"))
-MOTIVATING = Path(__file__).resolve().parent.parent / "specs" / "motivating.srg"
+TRAP = BINDING["trap"] + "environment shut { d closed }\n"
 
 
 def saved(tmp_path, spec, method="exact", engine_cls=SymbolicEngine):
@@ -308,3 +307,20 @@ def test_output_equal_to_input_is_refused(tmp_path, cli):
     result = cli("solve", spec, "-o", spec)
     assert result.code == 2 and "refusing" in result.err
     assert spec.read_text() == MOTIVATING.read_text()
+
+
+def test_stuck_optimistic_strategy_has_one_verdict(cli, srg_file, tmp_path):
+    spec = srg_file(TRAP)
+    solved = cli("simulate", spec, "--env", "shut", "--method", "optimistic")
+    strategy = tmp_path / "optimistic.json"
+    assert cli("solve", spec, "--method", "optimistic", "-o", strategy).code == 0
+    saved = cli("simulate", spec, "--env", "shut", "--strategy", strategy)
+    verdict = ("environment shut: path s room: the strategy is stuck in room knowing d "
+               "closed: the task is not done\n")
+    assert (solved.code, solved.out) == (saved.code, saved.out) == (0, verdict)
+    as_json = [json.loads(cli("simulate", spec, "--env", "shut", *how, "--json").out)
+               for how in (("--method", "optimistic"), ("--strategy", strategy))]
+    assert as_json[0] == as_json[1] and as_json[0]["ending"] in verdict
+    dot = cli("export", strategy, "--format", "dot").out
+    assert "optimistic strategy, does not guarantee the task" in dot and "None" not in dot
+

@@ -32,8 +32,7 @@ from symreg.worlds.ctp import to_world
 from symreg.worlds.generate import as_spec
 from symreg.outputs.report import solution_lines
 from symreg.strategy import read
-from test_ctp import _random_graph
-from test_engines import outcome, reached
+from helpers import outcome, random_graph, reached
 from worlds import WAREHOUSE, grid_world, worlds
 
 TIED = ("exact", "worst-case")
@@ -185,7 +184,7 @@ def test_the_worst_case_methods_strategy_where_its_regret_is_the_least(seed):
     the default tie-break, and says so (docs/usage.md, "Tie-break"); the search may have one
     as cheap at hand already (its own strategy)."""
     rng = random.Random(seed)
-    world = to_world(_random_graph(rng, rng.randint(4, 5)), rescue=rng.randint(10, 25))
+    world = to_world(random_graph(rng, rng.randint(4, 5)), rescue=rng.randint(10, 25))
     spec = as_spec(world)
     assert "exact: the worst-case method's strategy lowers the worst case" in \
         check_tie_breaks(spec)
@@ -359,3 +358,9 @@ def test_search_tie_break_on_pattern_worlds(world):
     search = make_engine(spec, "search")
     assume(any(f.kind == "pattern" for f in world.facts))
     check_search_tie_break(spec, search, same_witness=False)
+
+
+def test_one_unseen_door_is_taken_at_its_best(cli, srg_file):
+    out = cli("solve", srg_file(WAREHOUSE), "--engine", "explicit")
+    assert "(1 other door the play does not see, taken at its best)" in out.out
+

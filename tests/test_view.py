@@ -23,7 +23,7 @@ from symreg.outputs.view import page_data, write_page
 from worlds import BINDING, TRAP, TWO_DOORS, WAREHOUSE
 
 ROOT = Path(__file__).resolve().parent.parent
-MOTIVATING = ROOT / "specs" / "motivating.srg"
+from helpers import MOTIVATING  # noqa: E402
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
