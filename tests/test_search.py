@@ -1,12 +1,8 @@
-"""The search engine against the explicit reference engine (itself checked against the brute
-force of eq. (6)) and the symbolic engine, on random door worlds (dense doors, metric costs,
-zero-cost edges (cycles), binding winning-move restrictions, unwinnable worlds) and worlds with
-successor patterns (random ones, and the pattern grids of ``generate patterns``).
-
-The search is tested here with the tie-break "none" (tie-breaks: test_tie_break.py).
-Strategies of the same value may differ between engines (ties), so the search strategy is
-evaluated again by the explicit engine: its regret must be the optimum and its reported worst
-and best case must be its own.
+"""The search engine's own machinery: B(K) through winning moves, the pick of ``auto``, the
+evaluation of strategies too large to value vertex by vertex (bounded searches, the symbolic
+sure-edge plan), strategy relations with pending doors, the first try's budget. The search
+against the explicit engine and the brute force on random worlds: test_differential.py
+(``TestSearch``).
 """
 
 from __future__ import annotations
@@ -15,7 +11,6 @@ import itertools
 import random
 
 import pytest
-from hypothesis import given, settings
 
 from symreg.engines.base import Engine
 from symreg.vocabulary import Strategy
@@ -29,85 +24,9 @@ from symreg.engines.search import SearchEngine
 from symreg.api import make_engine
 from symreg.engines.base import EngineOptions
 from symreg.pipeline.solver import Solver
-from worlds import BINDING, shortcut_world, worlds
+from helpers import check_witness, first_drawn, values
+from worlds import BINDING, shortcut_world
 
-
-
-def drawn(seed: int, make, accept):
-    """The first (world, spec) that ``make(rng)`` draws and ``accept(spec)`` takes, from seeds
-    derived from ``seed``: every parametrized case then checks something."""
-    for attempt in itertools.count():
-        world = make(random.Random(seed * 7919 + attempt))
-        spec = parse(to_srg(world), "<random>")
-        if accept(spec):
-            return world, spec
-
-
-def values(ev) -> tuple:
-    return (ev.winning, ev.regret, ev.worst_case_cost, ev.best_case_cost)
-
-
-def check_against_explicit(world) -> None:
-    spec = parse(to_srg(world), "<random>")
-    explicit, search = ExplicitEngine(spec), SearchEngine(spec)
-    assert search.winnable == explicit.winnable, to_srg(world)
-    for method in ("exact", "worst-case", "optimistic"):
-        ref, got = explicit.solve(method), search.solve(method, "none")
-        if ref.evaluation is None:
-            assert got.evaluation is None and got.reason == ref.reason
-            continue
-        again = evaluate(explicit.arena, explicit.best, got.strategy.choose)
-        assert values(again) == values(got.evaluation), (method, to_srg(world))
-        if method == "exact":
-            assert got.evaluation.regret == ref.evaluation.regret, to_srg(world)
-        elif method == "worst-case":
-            assert got.evaluation.worst_case_cost == ref.evaluation.worst_case_cost
-        else:   # the same canonical free-space plan
-            assert values(got.evaluation) == values(ref.evaluation), to_srg(world)
-        if got.evaluation.winning:
-            check_witness(search, got)
-    for actual in list(world.all_environments())[:16]:
-        assert search.best_response_cost(actual) == explicit.best_response_cost(actual)
-
-
-def check_witness(engine, solution) -> None:
-    """The witness is a play of the strategy, in a world where it attains the regret."""
-    w, world = solution.evaluation.witness, engine.world
-    actual = tuple(f.domain.index(w.environment[f.name]) for f in world.facts)
-    run = engine.run(solution.strategy, actual)
-    assert (run.path, run.cost, run.best_response_cost) == (w.path, w.cost, w.best_response_cost)
-    assert w.cost - w.best_response_cost == solution.evaluation.regret
-    assert set(w.seen) == {f.name for f in world.facts if f.revealed_at & set(w.path)}
-
-
-@settings(max_examples=150)
-@given(worlds(max_regions=6, max_doors=4, patterns=False, max_cost=5))
-def test_small_costs_and_zero_cost_cycles(world):
-    check_against_explicit(world)
-
-
-@settings(max_examples=100)
-@given(worlds(max_regions=6, max_doors=5, patterns=False, max_cost=60, chain=True))
-def test_metric_costs_dense_doors(world):
-    check_against_explicit(world)
-
-
-@pytest.mark.parametrize("setting", [("WHOLE_GRAPH", 0), ("ROWS", 2), ("ROW_ENTRIES", 1)])
-@settings(max_examples=60)
-@given(worlds(max_regions=6, max_doors=5, patterns=False, max_cost=30, chain=True))
-def test_distances_by_astar_and_with_few_rows_kept(setting, world):
-    """Large product graphs get d_pess by an A* per state, small ones rows; d_opt is rows
-    everywhere, the oldest dropped past ``ROWS`` rows or ``ROW_ENTRIES`` states. Forced on
-    small worlds, each gives the explicit engine's answers."""
-    import symreg.engines.search.rows as rows
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(rows, *setting)
-        check_against_explicit(world)
-
-
-@pytest.mark.parametrize("seed", range(100))
-def test_shortcut_worlds(seed):
-    check_against_explicit(shortcut_world(random.Random(seed), max_regions=6, max_doors=4))
 
 
 @pytest.mark.parametrize("name", sorted(BINDING))
@@ -151,40 +70,6 @@ def test_best_response_through_winning_moves_from_less_knowledge_to_more(name):
     for k in sorted(every, key=lambda k: sum(v is not None for v in k)):
         known, opened = arena.atoms.masks(k)
         assert arena.best.cost(known & ~opened) == explicit.best(k)[0], k
-
-
-@settings(max_examples=3000)
-@given(worlds(max_regions=7, max_doors=5, patterns=False, max_cost=30))
-@pytest.mark.slow
-def test_many_random_worlds(world):
-    check_against_explicit(world)
-
-
-@settings(max_examples=200)
-@given(worlds(max_regions=6, max_doors=3, patterns=True, max_cost=8, chain=True))
-def test_pattern_worlds(world):
-    """Successor patterns, with doors or without: where winning cannot bind B is a path in one
-    completion of K; where it may, W comes from the symbolic attractor and B is a cooperative
-    play through moves whose every answer stays in W."""
-    check_against_explicit(world)
-
-
-@pytest.mark.parametrize("size,k,seed", [(3, 2, seed) for seed in range(6)]
-                         + [(4, k, seed) for k in (3, 4) for seed in range(6)])
-def test_pattern_grids(size, k, seed):
-    """The paper's own model: every cell's streets known, k cells with three successor
-    patterns. Their options share the cell's tree streets, so winning cannot bind."""
-    world = patterns(size, k, seed)
-    got = SearchEngine(parse(to_srg(world), "grid")).solve("exact", "none")
-    assert got.stats["b_method"] == "completion-paths"
-    check_against_explicit(world)
-
-
-@settings(max_examples=2000)
-@given(worlds(max_regions=7, max_doors=4, patterns=True, max_cost=30, chain=True))
-@pytest.mark.slow
-def test_many_random_pattern_worlds(world):
-    check_against_explicit(world)
 
 
 def test_binding_patterns_and_paper():
@@ -234,7 +119,7 @@ def test_evaluation_of_large_search_strategies(seed, way, monkeypatch):
     monkeypatch.setattr(symreg.engines.search, "visit", lambda *args: None)
     if way == "symbolic":
         monkeypatch.setattr(symreg.engines.search, "bounded_evaluation", lambda *args: None)
-    world, spec = drawn(seed, lambda rng: shortcut_world(rng, max_regions=6, max_doors=4),
+    world, spec = first_drawn(seed, lambda rng: shortcut_world(rng, max_regions=6, max_doors=4),
                         lambda spec: ExplicitEngine(spec).winnable)
     explicit, search = ExplicitEngine(spec), make_engine(spec, "search")
     for method in ("exact", "worst-case"):
@@ -290,7 +175,7 @@ def test_strategy_relation_with_pending_doors(seed):
         return search.winnable and search.engine.arena.atoms.monotone and all(
             search.solve("exact", t).engine == "search" for t in ("none", "worst-case"))
 
-    world, spec = drawn(seed, make, accept)
+    world, spec = first_drawn(seed, make, accept)
     search = make_engine(spec, "search")
     for tie_break in ("none", "worst-case"):
         got = search.solve("exact", tie_break)

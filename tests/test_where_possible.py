@@ -1,73 +1,23 @@
-"""Tasks where possible: every engine and method against the brute force of eq. (6) extended to
-stops (tests/bruteforce.py), on random worlds whose doors cut every way to the goal in some
-environments, unwinnable ones included; the hand-solved world of docs/design.md; strategy files,
-controllers, exports and the command line."""
+"""Tasks where possible: the hand-solved world of docs/design.md on every engine and the brute
+force; strategy files, controllers, exports and the command line. Every engine and method
+against the brute force of eq. (6) extended to stops, on random worlds whose doors cut every
+way to the goal in some environments: test_differential.py."""
 
 from __future__ import annotations
 
 import json
 import math
-from dataclasses import replace
-
-import pytest
-from hypothesis import event, given, note, settings
-from hypothesis import strategies as st
 
 from bruteforce import BruteForce
 from symreg.api import make_engine
-from symreg.engines.base import EngineOptions
-from symreg.engines.explicit import ExplicitEngine
 from symreg.language.parser import parse
-from symreg.language.printer import to_srg
 from symreg.strategy import Controller, read
-from symreg.engines.symbolic import SymbolicEngine
-from worlds import CUT_OFF, shortcut_world, worlds
+from worlds import CUT_OFF
 
-ENGINES = {"explicit": ExplicitEngine, "symbolic": SymbolicEngine,
-           "autoref": lambda spec: SymbolicEngine(spec, EngineOptions(backend="autoref")),
+ENGINES = {"explicit": lambda spec: make_engine(spec, "explicit"),
+           "symbolic": lambda spec: make_engine(spec, "symbolic"),
+           "autoref": lambda spec: make_engine(spec, "symbolic", "autoref"),
            "search": lambda spec: make_engine(spec, "search")}
-METHODS = ("exact", "worst-case", "optimistic")
-
-
-def where_possible(world):
-    return parse(to_srg(replace(world, where_possible=True)), "<random>")
-
-
-def check_against_bruteforce(spec) -> list[str]:
-    world = spec.world
-    brute = BruteForce(world, spec.automaton)
-    impossible = sum(not p for p in brute.possible)
-    events = [f"{'some' if impossible else 'no'} impossible environments"]
-    for name, make in ENGINES.items():
-        engine = make(spec)
-        assert engine.winnable == brute.winnable, name
-        if not brute.winnable:
-            solution = engine.solve("exact")
-            assert solution.strategy is None and solution.reason
-            continue
-        for method in METHODS:
-            s = engine.solve(method)
-            verdict = brute.judge(s.strategy.choose)
-            ev = s.evaluation
-            assert (ev.winning, ev.regret, ev.worst_case_cost, ev.best_case_cost) == (
-                verdict.winning, verdict.regret, verdict.worst_case_cost,
-                verdict.best_case_cost), (name, method)
-            if method == "exact":
-                assert ev.regret == brute.regret, name
-            if method == "worst-case":
-                assert ev.worst_case_cost == brute.min_max_cost, name
-            if not ev.winning:
-                assert method == "optimistic", (name, method, ev.failure)
-                continue
-            w = ev.witness
-            assert w.cost - w.best_response_cost == ev.regret
-            for t, play in zip(brute.environments, verdict.plays):
-                run = engine.run(s.strategy, t)
-                assert (run.finished, run.path, run.cost) == (True, play.path, play.cost)
-                assert run.stopped == (not brute.possible[brute.index[t]])
-                assert run.best_response_cost == brute.opt[brute.index[t]], (name, t)
-    events.append("winnable" if brute.winnable else "unwinnable")
-    return events
 
 
 def test_the_hand_solved_world():
@@ -88,35 +38,6 @@ def test_the_hand_solved_world():
         return {"r0": "r2" if b is None else ("r1" if a is None else None),
                 "r2": "r3" if b == 1 else "r0", "r1": "r3" if a == 1 else None}[x]
     assert brute.judge(b_first).regret == 5
-    check_against_bruteforce(spec)
-
-
-@settings(max_examples=120)
-@given(st.randoms(use_true_random=False).map(lambda rng: shortcut_world(rng, max_doors=3)))
-def test_shortcut_worlds_where_possible(world):
-    spec = where_possible(world)
-    note(to_srg(spec.world))
-    for e in check_against_bruteforce(spec):
-        event(e)
-
-
-@settings(max_examples=120)
-@given(worlds(min_regions=2, max_regions=5, max_doors=3, max_environments=0,
-              coordinates=False))
-def test_broad_worlds_where_possible(world):
-    spec = where_possible(world)
-    note(to_srg(spec.world))
-    for e in check_against_bruteforce(spec):
-        event(e)
-
-
-@pytest.mark.slow
-@settings(max_examples=2000)
-@given(st.one_of(st.randoms(use_true_random=False).map(shortcut_world),
-                 worlds(min_regions=2, max_regions=6, max_doors=4, max_environments=0,
-                        coordinates=False)))
-def test_many_worlds_where_possible(world):
-    check_against_bruteforce(where_possible(world))
 
 
 def test_a_task_owed_everywhere_is_refused_where_possible_solves(cli, srg_file, tmp_path):
