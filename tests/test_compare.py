@@ -1,60 +1,30 @@
-"""What the commands say when there is no strategy, when a strategy gets stuck, when costs
-are sampled and when the time limit stops ``compare``, and what its seconds count."""
+"""``symreg compare``: the rows that finished when a limit stops it (shown, drawn, its exit
+code), the seconds its runs take, the mean cost exact where the plays are few and over a sample
+said so where they are many, the paper's method last (and not where possible), its claimed
+regret explained on the plot; and the plays behind the exact means, against every run."""
 
 from __future__ import annotations
 
 import json
 import time
+from collections import Counter
+from dataclasses import replace
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import symreg.api
+from helpers import FIREFIGHTING, MAPS, MOTIVATING
 from symreg.engines.explicit import ExplicitEngine
-from symreg.language.parser import parse
-from symreg.worlds.generate import city
+from symreg.language.parser import load, parse
 from symreg.language.printer import to_srg
-from worlds import BINDING, WAREHOUSE
+from symreg.outputs import plot
+from symreg.outputs.plot import comparisons
+from symreg.worlds.generate import city
+from worlds import BINDING, worlds
 
 TRAP = BINDING["trap"] + "environment shut { d closed }\n"
-
-IMPOSSIBLE = """
-region s
-region room
-region goal : a
-start s
-edge s -> room cost 1
-door d : room -> goal cost 1
-task "F a"
-"""
-
-
-def test_stuck_optimistic_strategy_has_one_verdict(cli, srg_file, tmp_path):
-    spec = srg_file(TRAP)
-    solved = cli("simulate", spec, "--env", "shut", "--method", "optimistic")
-    strategy = tmp_path / "optimistic.json"
-    assert cli("solve", spec, "--method", "optimistic", "-o", strategy).code == 0
-    saved = cli("simulate", spec, "--env", "shut", "--strategy", strategy)
-    verdict = ("environment shut: path s room: the strategy is stuck in room knowing d "
-               "closed: the task is not done\n")
-    assert (solved.code, solved.out) == (saved.code, saved.out) == (0, verdict)
-    as_json = [json.loads(cli("simulate", spec, "--env", "shut", *how, "--json").out)
-               for how in (("--method", "optimistic"), ("--strategy", strategy))]
-    assert as_json[0] == as_json[1] and as_json[0]["ending"] in verdict
-    dot = cli("export", strategy, "--format", "dot").out
-    assert "optimistic strategy, does not guarantee the task" in dot and "None" not in dot
-
-
-def test_compare_on_an_impossible_world_gives_solves_reason(cli, srg_file):
-    spec = srg_file(IMPOSSIBLE)
-    solved = cli("solve", spec)
-    compared = cli("compare", spec)
-    reason = "the task cannot be done at all in any environment where d is closed"
-    assert solved.code == compared.code == 1
-    assert solved.out.endswith(f"no strategy guarantees the task: {reason}\n")
-    assert compared.out == f"world spec: no strategy guarantees the task: {reason}\n"
-    as_json = cli("compare", spec, "--json")
-    assert as_json.code == 1
-    assert json.loads(as_json.out) == {"world": "spec", "winnable": False, "reason": reason}
-    assert json.loads(cli("solve", spec, "--json").out)["reason"] == reason
-
 
 def test_compare_says_when_costs_are_a_sample(cli, srg_file, monkeypatch):
     monkeypatch.setattr(symreg.api, "PLAYS", 0)               # no walk over every play
@@ -117,6 +87,123 @@ def test_compare_time_limit_covers_the_runs(cli, srg_file, monkeypatch):
     assert out.out.splitlines()[2].split("|")[1:3] == [" exact  ", " time limit "]
 
 
-def test_one_unseen_door_is_taken_at_its_best(cli, srg_file):
-    out = cli("solve", srg_file(WAREHOUSE), "--engine", "explicit")
-    assert "(1 other door the play does not see, taken at its best)" in out.out
+def test_compare_takes_the_mean_exactly_where_plays_are_few(cli, tmp_path):
+    """16.7 M environments, a few hundred plays: the mean over every one, and the seconds of
+    the runs in a column of their own."""
+    from symreg.worlds.movingai import import_map, srg_text
+    world = tmp_path / "rooms24.srg"
+    world.write_text(srg_text(import_map(MAPS / "room-64-64-8.map", doors=24, seed=0,
+                                         task="F p1", labels={"p1": (50, 50)})))
+    r = cli("compare", world, "--methods", "exact,optimistic", "--json", "--quiet")
+    assert r.code == 0, r.err
+    rows = json.loads(r.out)
+    assert [(j["environments"], j["sample_seed"]) for j in rows] == [(2**24, None)] * 2
+    assert all(0 <= j["run_seconds"] <= j["seconds"] for j in rows)
+    table = cli("compare", world, "--methods", "exact", "--quiet").out
+    assert "| of which runs |" in table and "| 0/16777216 |" in table and "sample" not in table
+
+
+@pytest.fixture
+def compared(monkeypatch):
+    """The comparison figures the command line draws (and writes)."""
+    figures = []
+    real = comparisons.comparison_figure
+    monkeypatch.setattr(comparisons, "comparison_figure",
+                        lambda rows, **kw: figures.append(real(rows, **kw)) or figures[-1])
+    return figures
+
+
+def test_a_comparison_a_limit_cut_short_is_shown_and_drawn(cli, tmp_path, paper_out_of_time,
+                                                           compared):
+    out = tmp_path / "c.png"
+    r = cli("compare", MOTIVATING, "--plot", out)
+    assert r.code == 0 and r.err == "the time limit of 9 s was reached\n"
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    ticks = [t.get_text() for t in compared[0].axes[0].get_xticklabels()]
+    assert ticks == ["exact", "worst-case", "optimistic", "paper\n(did not finish)"]
+    assert "| paper      | time limit |" in r.out
+    nothing = cli("compare", MOTIVATING, "--methods", "paper", "--plot", tmp_path / "n.png")
+    assert nothing.code == 2 and not (tmp_path / "n.png").exists()
+
+
+def test_a_sample_says_so_on_the_plot_and_stops_at_a_share_of_the_solve(cli, srg_file,
+                                                                          monkeypatch, compared):
+    import symreg.api
+    from symreg.worlds.generate import city
+    monkeypatch.setattr(symreg.api, "PLAYS", 0)              # as if the plays were many
+    monkeypatch.setattr(symreg.api, "SAMPLE_SHARE", 0.0)     # the least sample
+    many = srg_file(to_srg(city(5, 11, 0)), "many.srg")      # 2^11 environments
+    r = cli("compare", many, "--methods", "exact", "--plot", many.with_suffix(".png"))
+    assert r.code == 0, r.err
+    assert "over a sample of 100 environments (seed 0), not all of them" in r.out
+    assert "over a sample of 100 environments (seed 0)" in compared[0].texts[0].get_text()
+
+
+def test_the_papers_claimed_regret_is_explained_on_the_plot(compared):
+    from symreg.api import compare
+    spec = load(FIREFIGHTING)
+    fig = plot.comparison_figure(compare(spec, engine="explicit"))
+    ticks = [t.get_text() for t in fig.axes[0].get_xticklabels()]
+    assert "paper\n(claims regret 14)" in ticks
+    assert any("a negative one is no regret at all" in t.get_text().replace("\n", " ")
+               for t in fig.texts)
+
+
+def test_compare_runs_the_paper_last_and_not_where_possible():
+    from symreg.api import comparable
+    spec = load(MOTIVATING)
+    assert comparable(spec) == ("exact", "worst-case", "optimistic", "paper")
+    assert comparable(spec.where_possible()) == ("exact", "worst-case", "optimistic")
+
+
+def test_a_command_killed_at_its_limit_exits_as_its_rows_say():
+    """Killed inside a long C call, a comparison with rows finished is still usable."""
+    import signal
+    import time
+
+    from symreg.runtime import deadline
+
+    def stuck() -> int:
+        deadline.report({"method": "exact"})
+        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGALRM})   # as inside CUDD
+        time.sleep(30)
+        return 1
+
+    seen = []
+    assert deadline.run(stuck, 0.1, lambda reports: seen.extend(reports) or 0) == 0
+    assert seen == [{"method": "exact"}]
+    assert deadline.run(stuck, 0.1, lambda reports: None) == 2
+
+
+
+# ----- the plays behind the exact means ----------------------------------------------------------
+RANDOM = st.tuples(st.booleans(), st.booleans()).flatmap(lambda flags: worlds(
+    max_regions=5, max_doors=3, max_environments=0, chain=flags[0]).map(
+        lambda w: replace(w, where_possible=flags[1])))
+
+
+@settings(max_examples=150)
+@given(RANDOM)
+def test_every_play_stands_for_the_runs_in_every_environment(world):
+    """Brute force: every environment's run is one of the plays, ending alike at the same
+    cost, and each play stands for as many environments as run it (optimistic strategies get
+    stuck and loop; where possible they stop)."""
+    from symreg.engines.explicit import ExplicitEngine
+    from symreg.play import every_play, run
+    spec = parse(to_srg(world), "random.srg")
+    engine = ExplicitEngine(spec)
+    if not engine.winnable:
+        return
+    for method in ("exact", "optimistic"):
+        choose = engine.solve(method).strategy.choose
+        plays = every_play(spec.world, spec.automaton, choose, 10_000)
+        runs = Counter()
+        for actual in spec.world.all_environments():
+            r = run(spec.world, spec.automaton, choose, actual, "", None)
+            runs[r.path, r.reached, r.stopped, r.cost] += 1
+        walked = Counter()
+        for r, n in plays:
+            walked[r.path, r.reached, r.stopped, r.cost] += n
+        assert walked == runs
+        assert every_play(spec.world, spec.automaton, choose, 0) is None
+
