@@ -54,11 +54,11 @@ def test_compare_at_its_time_limit_prints_a_marked_table(tmp_path):
                                       {"method": "paper", "finished": False}]
 
 
-def test_a_bug_in_the_child_shows_its_traceback_and_exits_1(capsys):
+def test_a_bug_in_the_child_shows_its_traceback_and_exits_3(capsys):
     def broken() -> int:
         raise ZeroDivisionError("a bug")
 
-    assert deadline.run(broken, 30, lambda _: None) == 1
+    assert deadline.run(broken, 30, lambda _: None) == 3   # an internal error, not "no strategy"
     err = capsys.readouterr().err
     assert err.startswith("Traceback") and "ZeroDivisionError: a bug" in err
 

@@ -352,7 +352,7 @@ def test_search_tie_break_on_door_worlds_with_metric_costs(world):
 def test_search_tie_break_on_pattern_worlds(world):
     """With successor patterns too (winning binding or not): the explicit engine's strategy
     on every vertex it visits, so the same values. (The witness may complete patterns it did
-    not see otherwise; test_search checks that it is a play attaining the regret.)"""
+    not see otherwise; test_differential.py checks that it is a play attaining the regret.)"""
     assume(all(e.cost > 0 for e in world.edges))
     spec = parse(to_srg(world), "patterns.srg")
     search = make_engine(spec, "search")

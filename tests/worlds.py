@@ -253,8 +253,8 @@ def grid_world(rng, max_doors: int = 4) -> World:
 
 
 # ----- named worlds ----------------------------------------------------------------------------
-# Small worlds with hand-derived values (checked on every engine in test_engine_suite.py, and
-# against the brute force in test_explicit.py).
+# Small worlds with hand-derived values (checked on every engine in test_engine_suite.py, the
+# brute force in test_bruteforce.py, and every engine against both in test_differential.py).
 
 # Algorithm 1 fooled by a second route. The robot must visit a (r3) and b (r2). Going for a
 # first (r0 r1 r3, or r0 r3 directly, both cost 6) shows door d0 at r3: open, r3 -> r2 finishes
