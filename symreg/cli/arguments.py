@@ -112,7 +112,8 @@ def _compare(sub) -> None:
                help="bar chart of the methods (PNG)")
     p.add_argument("--methods", type=_methods, default=None, metavar="M,...",
                    help=f"the methods to compare, in this order (default {','.join(METHODS)}; "
-                        "paper left out for a task where possible)")
+                        "paper left out for a task where possible, and where it has not finished after "
+                        "max(5 s, 10 times the others' seconds); named here, it is waited for)")
     _engine_options(p, method=False)
     p.set_defaults(run=compare_command)
 

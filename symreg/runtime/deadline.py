@@ -150,22 +150,53 @@ def _importing(frame) -> bool:
     return False
 
 
-@contextmanager
-def alarm(seconds: float, message: str):
-    """ResourceLimit(message) once ``seconds`` have passed (at the next bytecode: see the
-    module docstring), but never inside an import: a module interrupted while it initialises
-    is left half made (a Cython one warns), so the alarm waits until the import is over."""
+def _raising(error: Callable[[], BaseException], then: Callable[[], None] = lambda: None):
+    """A SIGALRM handler that raises ``error()`` after ``then()``, but never inside an import:
+    a module interrupted while it initialises is left half made (a Cython one warns), so it
+    waits until the import is over."""
     def expire(_signal, frame):
         if _importing(frame):
             signal.setitimer(signal.ITIMER_REAL, 0.005)
             return
-        _send({"finished": True})   # the child ends by itself now: not killed as it says so
-        raise ResourceLimit(message)
+        then()
+        raise error()
+    return expire
 
-    previous = signal.signal(signal.SIGALRM, expire)
+
+@contextmanager
+def alarm(seconds: float, message: str):
+    """ResourceLimit(message) once ``seconds`` have passed (at the next bytecode: see the
+    module docstring)."""
+    # the child ends by itself now: not killed as it says so
+    previous = signal.signal(signal.SIGALRM, _raising(lambda: ResourceLimit(message),
+                                                      lambda: _send({"finished": True})))
     signal.setitimer(signal.ITIMER_REAL, max(seconds, 1e-3))
     try:
         yield
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, previous)
+
+
+class OverBudget(Exception):
+    """A part of a command took longer than it was given (``budget``); the command goes on."""
+
+
+@contextmanager
+def budget(seconds: float):
+    """OverBudget once ``seconds`` have passed, inside ``alarm`` too: the sooner of the two
+    goes off, and ``--timeout``'s alarm keeps its own time afterwards."""
+    outer = signal.getitimer(signal.ITIMER_REAL)[0]
+    if outer and outer <= seconds:      # --timeout comes first: it stops the command
+        yield
+        return
+    start = time.monotonic()
+    previous = signal.signal(signal.SIGALRM, _raising(OverBudget))
+    signal.setitimer(signal.ITIMER_REAL, max(seconds, 1e-3))
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+        if outer:
+            signal.setitimer(signal.ITIMER_REAL, max(outer - (time.monotonic() - start), 1e-3))
