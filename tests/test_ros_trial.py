@@ -61,3 +61,38 @@ def test_a_budget_inside_the_timeout_leaves_the_timeout_running():
         assert signal.getitimer(signal.ITIMER_REAL)[0] > 0
         with deadline.budget(120):      # the outer alarm comes first: no budget of its own
             assert signal.getitimer(signal.ITIMER_REAL)[0] <= 60
+
+
+# ----- smaller: wordings -----------------------------------------------------------------------
+def test_benchs_help_says_its_engine_is_not_solves(cli, capsys):
+    from symreg.cli.arguments import parser
+    bench = parser()._subparsers._group_actions[0].choices["bench"]
+    engines = next(a for a in bench._actions if a.dest == "engines")
+    assert engines.default == ["symbolic"]
+    assert "default symbolic, unlike solve's auto" in engines.help
+
+
+def test_the_readme_says_what_the_trial_missed():
+    text = (ROOT / "README.md").read_text()
+    assert "skipped" in text and "Chromium" in text
+    assert "symreg.import_ros(" in text.split("## From Python")[1].split("## ")[0]
+    assert "ROS" in text.split("## Documentation")[1]
+
+
+# ----- the import's picture: a figure, and names that do not cover each other --------------------
+def test_the_decomposition_is_a_figure_whose_names_do_not_overlap(tmp_path):
+    from itertools import combinations
+
+    from matplotlib.figure import Figure
+
+    import symreg
+    from symreg.outputs.plot import decomposition_figure, plot_decomposition
+    dec = symreg.import_ros(ROOT / "maps/ros/bookstore/map.yaml").decomposition
+    fig = decomposition_figure(dec)
+    assert isinstance(fig, Figure)
+    renderer = fig.canvas.get_renderer()
+    boxes = [t.get_bbox_patch().get_window_extent(renderer) for t in fig.axes[0].texts]
+    assert boxes and not any(a.overlaps(b) for a, b in combinations(boxes, 2))
+    largest = max(dec.areas, key=lambda a: len(a.cells)).name
+    assert largest in [t.get_text() for t in fig.axes[0].texts]
+    assert plot_decomposition(dec, tmp_path / "d.png").read_bytes()[:4] == b"\x89PNG"

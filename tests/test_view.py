@@ -247,7 +247,8 @@ def test_a_strategy_that_gives_up_where_the_task_is_impossible_says_stopped(brow
     assert got["path"] == run.path and got["ending"] == "stopped"
     assert got["why"].startswith(f"stopped in {run.path[-1]} knowing d1 closed, d2 closed")
     assert int(got["regret"]) == run.cost and int(got["best"]) == 0    # B = 0 where impossible
-    assert page.page.inner_text("#verdict").startswith("stopped: ")
+    assert page.page.inner_text("#verdict").startswith(f"stopped in {run.path[-1]} knowing ")
+    assert "stopped: stopped" not in page.page.inner_text("#verdict")
     # the witness is where the solver says the regret is attained
     assert data["witness"]["regret"] == data["values"]["regret"] == run.cost
     for values in ((0, 1), (1, 0), (1, 1)):

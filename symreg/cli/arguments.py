@@ -224,7 +224,9 @@ def _bench(sub) -> None:
     p.add_argument("--paired", action="store_true",
                    help="pair --sizes and --doors element-wise instead of running every pair")
     p.add_argument("--seeds", type=int, nargs="+", default=[0], metavar="S")
-    p.add_argument("--engines", nargs="+", choices=ENGINES, default=["symbolic"])
+    p.add_argument("--engines", nargs="+", choices=ENGINES, default=["symbolic"],
+                   help="the engines each world is solved with (default symbolic, unlike "
+                        "solve's auto: the benchmark times one engine, not a pick)")
     p.add_argument("--backends", nargs="+", choices=("cudd", "autoref"), default=["cudd"])
     p.add_argument("--methods", nargs="+", choices=METHODS, default=["exact"])
     p.add_argument("--tie-break", choices=TIE_BREAKS, default=None,

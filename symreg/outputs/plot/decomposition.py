@@ -6,24 +6,33 @@ from __future__ import annotations
 import os
 import textwrap
 from pathlib import Path
-from typing import Mapping, Optional
+from typing import TYPE_CHECKING, Mapping, Optional
 
 from symreg.words import plural
 from symreg.outputs.plot.drawing import CLOSED_C, DPI, RUN_SIZE, UNKNOWN_C, save_atomic
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 LEGIBLE = 60   # at most this many names of each kind (regions, doors) on a decomposition plot
 REGION_COLOURS = ("#a6cee3", "#b2df8a", "#fb9a99", "#fdbf6f", "#cab2d6", "#ffff99", "#8dd3c7",
                   "#bebada", "#80b1d3", "#fccde5", "#d9d9d9", "#ccebc5")
 
 
-def plot_decomposition(dec, path: str | os.PathLike, *, title: Optional[str] = None,
-                       doors: Optional[Mapping[int, str]] = None,
-                       figsize: tuple[float, float] = RUN_SIZE, dpi: int = DPI) -> Path:
-    """What a map import built (a ``grid.Decomposition``), written to ``path`` (PNG): walls
-    dark, each region in a colour of its own (neighbours differ), the cells of each doorway
-    darker, and a marker on each doorway: a red square where it is an unknown door, grey where
-    it is known. Region names and door names (``doors``: doorway index -> door name; by
-    default the doorways' own names) are written where there are at most ``LEGIBLE`` of them."""
+def plot_decomposition(dec, path: str | os.PathLike, **options) -> Path:
+    """``decomposition_figure`` written to ``path`` (PNG)."""
+    return save_atomic(decomposition_figure(dec, **options), path)
+
+
+def decomposition_figure(dec, *, title: Optional[str] = None,
+                         doors: Optional[Mapping[int, str]] = None,
+                         figsize: tuple[float, float] = RUN_SIZE, dpi: int = DPI) -> "Figure":
+    """What a map import built (a ``grid.Decomposition``): walls dark, each region in a colour
+    of its own (neighbours differ), the cells of each doorway darker, and a marker on each
+    doorway: a red square where it is an unknown door, grey where it is known. Region names
+    and door names (``doors``: doorway index -> door name; by default the doorways' own names)
+    are written where there are at most ``LEGIBLE`` of them, and a name that would cover one
+    written before it is left out (the larger regions' first, then the doors')."""
     from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
 
@@ -45,11 +54,13 @@ def plot_decomposition(dec, path: str | os.PathLike, *, title: Optional[str] = N
     ax.imshow(image, extent=(-0.5, grid.width - 0.5, grid.height - 0.5, -0.5),
               interpolation="nearest")
     size = max(grid.width, grid.height)
-    names = dec.areas if len(dec.areas) <= LEGIBLE else ()
-    for area in names:
+    names = []
+    for area in sorted(dec.areas, key=lambda a: -len(a.cells)) if len(dec.areas) <= LEGIBLE \
+            else ():
         r, c = area.anchor
-        ax.text(c, r, area.name, fontsize=7, ha="center", va="center", zorder=4,
-                bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.75))
+        names.append(ax.text(c, r, area.name, fontsize=7, ha="center", va="center", zorder=4,
+                             bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none",
+                                       alpha=0.75)))
     unknown = doors if doors is not None else dict(enumerate(dec.doorway_names))
     legible = dec.doorways <= LEGIBLE
     for k, cells in enumerate(dec.doorway_cells):
@@ -58,14 +69,16 @@ def plot_decomposition(dec, path: str | os.PathLike, *, title: Optional[str] = N
         ax.plot(c, r, marker="s", markersize=6, zorder=5, markeredgecolor="white",
                 color=CLOSED_C if door else UNKNOWN_C)
         if legible:
-            ax.annotate(door or dec.doorway_names[k], (c, r), textcoords="offset points",
-                        xytext=(4, 4), fontsize=7, zorder=6, color="#7f0000" if door else "#333333",
-                        bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none", alpha=0.8))
+            names.append(ax.annotate(
+                door or dec.doorway_names[k], (c, r), textcoords="offset points",
+                xytext=(4, 4), fontsize=7, zorder=6, color="#7f0000" if door else "#333333",
+                bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none", alpha=0.8)))
     cells = [x for a in dec.areas for x in a.cells] or [(0, 0), (grid.height - 1, grid.width - 1)]
     rows, cols = [r for r, _ in cells], [c for _, c in cells]
     margin = 0.03 * size     # the free cells' bounding box: a SLAM map is mostly unknown
     ax.set_xlim(max(-0.5, min(cols) - margin), min(grid.width - 0.5, max(cols) + margin))
     ax.set_ylim(min(grid.height - 0.5, max(rows) + margin), max(-0.5, min(rows) - margin))
+    _drop_overlaps(fig, names)
     kinds = [a.kind for a in dec.areas]
     counts = ", ".join(plural(kinds.count(k), k) for k in ("room", "corridor", "doorway")
                        if k in kinds)
@@ -78,7 +91,22 @@ def plot_decomposition(dec, path: str | os.PathLike, *, title: Optional[str] = N
                                label="doorway: a known passage")],
                loc="lower center", ncol=2, fontsize=9, frameon=False,
                bbox_to_anchor=(0.5, 0.01 if size else 0))
-    return save_atomic(fig, path)
+    return fig
+
+
+def _drop_overlaps(fig, texts) -> None:
+    """Remove each text whose box (its background included) overlaps one kept before it."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()                 # (the boxes are laid out as the texts are drawn)
+    kept = []
+    for text in texts:
+        box = text.get_bbox_patch().get_window_extent(canvas.get_renderer())
+        if any(box.overlaps(other) for other in kept):
+            text.remove()
+        else:
+            kept.append(box)
 
 
 def _region_colours(dec) -> list[str]:
