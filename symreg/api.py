@@ -24,6 +24,7 @@ from symreg.play import every_play, run as play_in
 from symreg.runtime.progress import SILENT, Progress
 from symreg.reason import run_ending
 from symreg.result import Evaluation, Run, Solution
+from symreg.worlds.mapworld import embedded_map, remember_map
 
 def make_engine(spec: Spec, engine: str = "auto", backend: str = "cudd",
                 progress: Progress = SILENT, max_memory: Optional[int] = None,
@@ -262,13 +263,18 @@ def _mean(total: int, count: int) -> Optional[float | int]:
 
 def simulate(spec: Spec, env: "str | Environment", method: str = "exact", engine="auto",
              backend: str = "cudd", tie_break: Optional[str] = None,
-             time_limit: Optional[float] = None, gap: Optional[float] = None
-             ) -> tuple[Solution, Optional[Run]]:
+             time_limit: Optional[float] = None, gap: Optional[float] = None,
+             solution: Optional[Solution] = None) -> tuple[Solution, Optional[Run]]:
     """Run the method's strategy in ``env``: a named environment, ``witness`` or an
     ``Environment`` (e.g. from ``assigned_environment``); ``time_limit`` and ``gap`` as
-    ``solve`` reads them."""
+    ``solve`` reads them. ``solution`` (a ``solve`` of this spec) is run as it is, without
+    solving again: one solve, many worlds."""
     eng = _engine(spec, engine, backend)
-    solution = solve(spec, method, eng, tie_break=tie_break, time_limit=time_limit, gap=gap)
+    if solution is None:
+        solution = solve(spec, method, eng, tie_break=tie_break, time_limit=time_limit, gap=gap)
+    elif solution.world != spec.world.name:
+        raise SymregError(f"the solution is of the world {solution.world!r}, not of "
+                          f"{spec.world.name!r}")
     if solution.strategy is None:
         return solution, None
     actual = _actual(spec, env, solution.evaluation, solution.method)
@@ -297,8 +303,9 @@ def simulate_strategy_file(spec: Spec, env: "str | Environment", path: str, engi
 
 
 def _ended(spec: Spec, run: Run, actual: tuple[int, ...]) -> Run:
-    """The run, with its world (to draw it) and how it ended when the task is not done (one
-    verdict for a solved and a saved strategy)."""
+    """The run, with its world (to draw it, on the map its file carries) and how it ended when
+    the task is not done (one verdict for a solved and a saved strategy)."""
+    remember_map(spec.world, lambda: embedded_map(spec.path))
     run = replace(run, world=spec.world, actual=actual)
     if run.reached:
         return run

@@ -96,3 +96,103 @@ def test_the_decomposition_is_a_figure_whose_names_do_not_overlap(tmp_path):
     largest = max(dec.areas, key=lambda a: len(a.cells)).name
     assert largest in [t.get_text() for t in fig.axes[0].texts]
     assert plot_decomposition(dec, tmp_path / "d.png").read_bytes()[:4] == b"\x89PNG"
+
+
+# ----- notebooks: the command line's pictures, on the map; one solve, many runs --------------------
+@pytest.fixture
+def notebook_figures(monkeypatch):
+    """The figures a notebook's results draw."""
+    from symreg.outputs import notebook
+    figures = []
+    for name in ("run_figure", "comparison_figure"):
+        real = getattr(notebook, name)
+        monkeypatch.setattr(notebook, name, lambda *a, real=real, **kw:
+                            figures.append(real(*a, **kw)) or figures[-1])
+    return figures
+
+
+@pytest.fixture(scope="module")
+def turtlebot():
+    import symreg
+    return symreg.import_ros(ROOT / "maps/ros/turtlebot3_world/map.yaml")
+
+
+def test_a_notebooks_run_is_simulates_plot_on_its_map(cli, tmp_path, notebook_figures, monkeypatch):
+    import symreg
+    from symreg.outputs.plot import runs
+    world = tmp_path / "room.srg"
+    assert cli("import", "movingai", ROOT / "maps/room-64-64-16.map", "--doors", "4",
+               "--must", "-o", world).code == 0
+    plotted = []
+    real = runs.run_figure
+    monkeypatch.setattr(runs, "run_figure", lambda *a, **kw: plotted.append(real(*a, **kw))
+                        or plotted[-1])
+    assert cli("simulate", world, "--env", "all_open", "--plot", tmp_path / "r.png").code == 0
+    _, run = symreg.simulate(symreg.load(world), "all_open")
+    run._repr_html_()
+    cli_fig, (nb_fig,) = plotted[0], notebook_figures
+    for fig in (cli_fig, nb_fig):
+        ax = fig.axes[0]
+        assert ax.images and ax.yaxis_inverted()        # the map, rows downwards
+    assert nb_fig.get_size_inches().tolist() == cli_fig.get_size_inches().tolist()
+    assert nb_fig.axes[0].get_xlim() == cli_fig.axes[0].get_xlim()
+    assert nb_fig.texts[0].get_text() == cli_fig.texts[0].get_text()     # the title, whole
+
+
+def test_an_imported_maps_run_is_drawn_on_the_known_area(turtlebot, notebook_figures):
+    import symreg
+    _, run = symreg.simulate(turtlebot.spec, "all_open")
+    run._repr_html_()
+    ax = notebook_figures[0].axes[0]
+    assert ax.images and ax.yaxis_inverted()
+    (x0, x1), (y1, y0) = ax.get_xlim(), ax.get_ylim()
+    assert x1 - x0 < 384 / 2 and y1 - y0 < 384 / 2      # the arena, not the 384 x 384 canvas
+    cols = [c for a in turtlebot.decomposition.areas for _, c in a.cells]
+    assert x0 <= min(cols) and max(cols) <= x1
+
+
+def test_simulate_plot_is_cropped_to_the_known_area(cli, tmp_path, monkeypatch):
+    from symreg.outputs.plot import runs
+    world = tmp_path / "tb3.srg"
+    assert cli("import", "ros", ROOT / "maps/ros/turtlebot3_world/map.yaml", "-o", world).code == 0
+    plotted = []
+    real = runs.run_figure
+    monkeypatch.setattr(runs, "run_figure", lambda *a, **kw: plotted.append(real(*a, **kw))
+                        or plotted[-1])
+    assert cli("simulate", world, "--env", "all_open", "--plot", tmp_path / "r.png").code == 0
+    (x0, x1) = plotted[0].axes[0].get_xlim()
+    assert x1 - x0 < 384 / 2
+
+
+def test_a_notebooks_comparison_keeps_its_y_label(notebook_figures):
+    import symreg
+    room = symreg.import_movingai(ROOT / "maps/room-64-64-16.map", doors=4).spec
+    symreg.compare(room, ["exact", "worst-case"])._repr_html_()     # costs of four digits
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    fig, = notebook_figures
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    renderer = canvas.get_renderer()
+    label = fig.axes[0].yaxis.label
+    assert label.get_text()
+    box = label.get_window_extent(renderer)
+    assert box.x0 >= 0 and box.y0 >= 0 and box.x1 <= fig.bbox.width
+
+
+def test_simulate_runs_a_solution_without_solving_again(monkeypatch):
+    import symreg
+    import symreg.api
+    spec = symreg.load(MOTIVATING)
+    solution, run = symreg.simulate(spec, "wall")
+
+    def no_solve(*args, **kwargs):
+        raise AssertionError("solved again")
+
+    monkeypatch.setattr(symreg.api, "solve", no_solve)
+    again, other = symreg.simulate(spec, "no_wall", solution=solution)
+    assert again is solution and other.environment == "no_wall" and other.reached
+    assert symreg.simulate(spec, "wall", solution=solution)[1] == run
+    with pytest.raises(symreg.SymregError, match="the solution is of the world 'motivating'"):
+        from dataclasses import replace
+        symreg.simulate(replace(spec, world=replace(spec.world, name="other")), "wall",
+                        solution=solution)

@@ -1,7 +1,8 @@
 """How results show themselves in Jupyter: the lines and tables a user reads in the terminal
-(report.py) as HTML, with a picture where one helps (plot/'s figures as inline PNGs): a run on
-its map, the methods compared. Loading this module gives solutions and runs their view
-(``result.HTML_VIEWS``); the front door (api.py) loads it."""
+(report.py) as HTML, with a picture where one helps: the figures the command line writes
+(plot/'s, at their size, shrunk to the cell's width by the browser), a run on its map
+(``simulate --plot``), the methods compared (``compare --plot``). Loading this module gives
+solutions and runs their view (``result.HTML_VIEWS``); the front door (api.py) loads it."""
 
 from __future__ import annotations
 
@@ -13,13 +14,10 @@ from typing import TYPE_CHECKING, Sequence
 from symreg.outputs.plot import comparison_figure, run_figure
 from symreg.outputs.report import comparison_table, format_run, solution_lines
 from symreg.result import HTML_VIEWS, Run, Solution
+from symreg.worlds.mapworld import map_of
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
-
-PICTURE_SIZE = (6.0, 6.0)     # inches, at PICTURE_DPI: a notebook cell's width
-COMPARISON_SIZE = (7.0, 3.9)
-PICTURE_DPI = 80
 
 
 def solution_html(solution: Solution) -> str:
@@ -29,12 +27,13 @@ def solution_html(solution: Solution) -> str:
 
 
 def run_html(run: Run) -> str:
-    """The run's line; drawn over its map when the run knows its world (``symreg.simulate``)."""
+    """The run's line; drawn as ``simulate --plot`` draws it when the run knows its world
+    (``symreg.simulate``), over the map its file or import carries."""
     text = f"<p>{escape(format_run(run))}</p>"
     if run.world is None:
         return text
-    return text + _png(run_figure(run.world, run, actual=run.actual, figsize=PICTURE_SIZE,
-                                  dpi=PICTURE_DPI), "the run on its map")
+    return text + _png(run_figure(run.world, run, actual=run.actual,
+                                  backdrop=map_of(run.world)), "the run on its map")
 
 
 def comparison_html(rows: Sequence) -> str:
@@ -47,17 +46,17 @@ def comparison_html(rows: Sequence) -> str:
                       for row in body)
             + "</tbody></table>" + "".join(f"<p>{escape(note)}</p>" for note in notes))
     if rows:
-        html += _png(comparison_figure(rows, figsize=COMPARISON_SIZE, dpi=PICTURE_DPI),
-                     "the methods compared")
+        html += _png(comparison_figure(rows), "the methods compared")
     return html
 
 
 def _png(fig: "Figure", alt: str) -> str:
-    """The figure as an inline image (Agg renders it: no display, the user's backend untouched)."""
+    """The figure as an inline image, at most the cell's width (Agg renders it: no display, the
+    user's backend untouched)."""
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=fig.dpi)
     data = base64.b64encode(buffer.getvalue()).decode("ascii")
-    return f'<img src="data:image/png;base64,{data}" alt="{alt}"/>'
+    return f'<img src="data:image/png;base64,{data}" alt="{alt}" style="max-width:100%"/>'
 
 
 HTML_VIEWS[Solution] = solution_html

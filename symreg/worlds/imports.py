@@ -13,6 +13,7 @@ from symreg.worlds import WHERE_POSSIBLE
 from symreg.language.parser import parse
 from symreg.model import Spec
 from symreg.worlds.grid import Decomposition
+from symreg.worlds.mapworld import Backdrop, remember_map
 
 
 @dataclass(frozen=True)
@@ -55,5 +56,7 @@ def import_ctp(path: str | Path, task: str = "F goal", where_possible: bool = WH
 
 
 def _spec(text: str, path: str | Path, imported) -> MapImport:
-    return MapImport(parse(text, str(path)), imported.decomposition, text,
-                     [imported.summary()] + imported.notes())
+    """The import, its map remembered for the pictures of runs in its world."""
+    spec, dec = parse(text, str(path)), imported.decomposition
+    remember_map(spec.world, lambda: Backdrop(dec.grid, {a.name: a.cells for a in dec.areas}))
+    return MapImport(spec, dec, text, [imported.summary()] + imported.notes())

@@ -12,8 +12,10 @@ from __future__ import annotations
 
 import difflib
 import random
+import weakref
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Callable
 
 from symreg.worlds import WHERE_POSSIBLE
 from symreg.errors import SymregError
@@ -311,6 +313,30 @@ class Backdrop:
         if a not in self.cells or b not in self.cells:
             return None
         return octile_path(self.cells[a] | self.cells[b], start, end)[1]
+
+
+_MAPS: "weakref.WeakKeyDictionary[World, Callable[[], Backdrop | None]]" = \
+    weakref.WeakKeyDictionary()
+
+
+def remember_map(world: World, load: Callable[[], Backdrop | None]) -> None:
+    """Where the map of ``world`` is found (the first one said holds): a picture of a run in
+    it made later, in a notebook, knows only the world, not the file or import it came from."""
+    _MAPS.setdefault(world, load)
+
+
+def map_of(world: World) -> Backdrop | None:
+    """The map ``remember_map`` was told of, read once; None without one, or where the map the
+    file carries is damaged (the world itself does not depend on it)."""
+    load = _MAPS.get(world)
+    if load is None:
+        return None
+    try:
+        backdrop = load()
+    except SymregError:
+        backdrop = None
+    _MAPS[world] = lambda: backdrop
+    return backdrop
 
 
 def embedded_map(path: str | Path) -> Backdrop | None:

@@ -45,7 +45,7 @@ def comparison_figure(rows, *, title: Optional[str] = None,
                  None)
 
     fig = Figure(figsize=figsize, dpi=dpi)
-    ax = fig.add_axes((0.08, 0.17, 0.9, 0.7))
+    ax = fig.add_axes((0.1, 0.17, 0.88, 0.7))   # room for 5-digit costs and the label
     width = 0.8 / len(METRICS)
     top = max([d[k] for d in data for k, _, _ in METRICS
                if isinstance(d.get(k), (int, float))] or [1])

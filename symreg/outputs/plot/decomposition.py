@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Mapping, Optional
 
 from symreg.words import plural
-from symreg.outputs.plot.drawing import CLOSED_C, DPI, RUN_SIZE, UNKNOWN_C, save_atomic
+from symreg.outputs.plot.drawing import CLOSED_C, DPI, RUN_SIZE, UNKNOWN_C, crop, save_atomic
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -73,11 +73,7 @@ def decomposition_figure(dec, *, title: Optional[str] = None,
                 door or dec.doorway_names[k], (c, r), textcoords="offset points",
                 xytext=(4, 4), fontsize=7, zorder=6, color="#7f0000" if door else "#333333",
                 bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none", alpha=0.8)))
-    cells = [x for a in dec.areas for x in a.cells] or [(0, 0), (grid.height - 1, grid.width - 1)]
-    rows, cols = [r for r, _ in cells], [c for _, c in cells]
-    margin = 0.03 * size     # the free cells' bounding box: a SLAM map is mostly unknown
-    ax.set_xlim(max(-0.5, min(cols) - margin), min(grid.width - 0.5, max(cols) + margin))
-    ax.set_ylim(min(grid.height - 0.5, max(rows) + margin), max(-0.5, min(rows) - margin))
+    crop(ax, (x for a in dec.areas for x in a.cells), grid.width, grid.height)
     _drop_overlaps(fig, names)
     kinds = [a.kind for a in dec.areas]
     counts = ", ".join(plural(kinds.count(k), k) for k in ("room", "corridor", "doorway")

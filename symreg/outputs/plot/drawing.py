@@ -1,6 +1,6 @@
 """What the figures share: their size and resolution, the map's colours, where a world's
-regions sit and how its passages run (the strategy page draws them so too), and the atomic
-PNG writer every ``plot_*`` ends with."""
+regions sit and how its passages run (the strategy page draws them so too), the frame on a
+map's known area, and the atomic PNG writer every ``plot_*`` ends with."""
 
 from __future__ import annotations
 
@@ -117,6 +117,16 @@ def extent(points: Iterable[tuple[float, float]]) -> float:
     pts = list(points)
     return max(max(p[0] for p in pts) - min(p[0] for p in pts),
                max(p[1] for p in pts) - min(p[1] for p in pts))
+
+
+def crop(ax, cells: Iterable[tuple[int, int]], width: int, height: int) -> None:
+    """Frame ``ax`` (rows downwards) on the bounding box of ``cells`` with a margin of 3 % of
+    the map, within the map: a SLAM map is mostly unknown around a small known area."""
+    cells = list(cells) or [(0, 0), (height - 1, width - 1)]
+    rows, cols = [r for r, _ in cells], [c for _, c in cells]
+    margin = 0.03 * max(width, height)
+    ax.set_xlim(max(-0.5, min(cols) - margin), min(width - 0.5, max(cols) + margin))
+    ax.set_ylim(min(height - 0.5, max(rows) + margin), max(-0.5, min(rows) - margin))
 
 
 def save_atomic(fig, path: str | os.PathLike) -> Path:

@@ -15,8 +15,8 @@ from symreg.model import World
 from symreg.result import Run
 from symreg.words import plural
 from symreg.outputs.plot.drawing import (CLOSED_C, DEFAULT_FILL, DPI, KIND_COLOURS, KNOWN, OPEN_C,
-                                         PATH_C, RUN_SIZE, STOP_C, UNKNOWN_C, crossing, extent,
-                                         layout, leg, passages, save_atomic)
+                                         PATH_C, RUN_SIZE, STOP_C, UNKNOWN_C, crop, crossing,
+                                         extent, layout, leg, passages, save_atomic)
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -297,10 +297,10 @@ def _draw_ends(ax, scene: _Scene) -> None:
 
 
 def _frame(ax, scene: _Scene) -> None:
-    if scene.backdrop is not None:
+    if scene.backdrop is not None:      # the known area, as the import's --plot frames it
         grid = scene.backdrop.grid
-        ax.set_xlim(-0.5, grid.width - 0.5)
-        ax.set_ylim(grid.height - 0.5, -0.5)
+        crop(ax, (x for cells in scene.backdrop.cells.values() for x in cells), grid.width,
+             grid.height)
         return
     xs = [p[0] for p in scene.pos.values()]
     ys = [p[1] for p in scene.pos.values()]
