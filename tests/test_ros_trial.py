@@ -196,3 +196,27 @@ def test_simulate_runs_a_solution_without_solving_again(monkeypatch):
         from dataclasses import replace
         symreg.simulate(replace(spec, world=replace(spec.world, name="other")), "wall",
                         solution=solution)
+
+
+# ----- the viewer on a small arena in a large canvas ---------------------------------------------
+def test_the_viewers_marks_are_sized_from_the_known_area_and_do_not_overlap(cli, tmp_path):
+    from symreg.api import make_engine
+    from symreg.language.parser import load
+    from symreg.outputs.view import page_data
+    from symreg.strategy import read, save
+    srg = tmp_path / "tb3.srg"
+    assert cli("import", "ros", ROOT / "maps/ros/turtlebot3_world/map.yaml", "--door-per-gap",
+               "-o", srg).code == 0
+    spec = load(srg)
+    engine = make_engine(spec)
+    save(engine.solve("exact"), engine, tmp_path / "tb3.json")
+    data = page_data(spec, read(tmp_path / "tb3.json"))
+    left, top, width, height = data["box"]
+    assert width < 384 / 2 and height < 384 / 2          # the arena, not the canvas
+    rows = [r for r, _ in ((y, x) for x, y in data["at"])]
+    assert top <= min(rows) and max(rows) <= top + height
+    marks, side = data["marks"], data["mark"]
+    assert len(marks) == len(spec.world.doors) > 5
+    assert all(max(abs(p[0] - q[0]), abs(p[1] - q[1])) >= side
+               for i, p in enumerate(marks) for q in marks[i + 1:] if p != q)
+    assert 1 <= side <= 0.05 * max(width, height)

@@ -256,3 +256,20 @@ def test_a_strategy_that_gives_up_where_the_task_is_impossible_says_stopped(brow
         check(page, spec, strategy, values)
     assert page.errors == []
     page.close()
+
+
+def test_marks_keep_their_size_on_the_screen_as_the_map_is_zoomed(browser, tmp_path, cli):
+    srg = tmp_path / "tb3.srg"
+    assert cli("import", "ros", ROOT / "maps/ros/turtlebot3_world/map.yaml", "-o", srg).code == 0
+    spec, strategy = solved(tmp_path, srg)
+    page_path = tmp_path / "tb3.html"
+    write_page(spec, read(strategy), page_path)
+    page = Page(browser, page_path)
+    door = f'svg rect.mark[data-fact="{spec.world.doors[0].name}"]'
+    before = page.page.locator(door).bounding_box()
+    page.page.fill("#zoom", "4")
+    page.page.dispatch_event("#zoom", "input")
+    after = page.page.locator(door).bounding_box()
+    assert abs(after["width"] - before["width"]) < 1 and before["width"] > 4
+    assert page.errors == []
+    page.close()

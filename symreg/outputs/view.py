@@ -245,7 +245,7 @@ def _drawing(spec: Spec) -> dict:
     (through the map's cells when the .srg carries its map, as ``symreg import movingai``
     writes it), each door's mark, and the map's walls as runs of cells per row."""
     from symreg.worlds.mapworld import embedded_map
-    from symreg.outputs.plot import crossing, layout, leg, passages
+    from symreg.outputs.plot import crossing, known_area, layout, leg, passages
 
     world = spec.world
     backdrop = embedded_map(spec.path)
@@ -268,17 +268,37 @@ def _drawing(spec: Spec) -> dict:
     for i, f in enumerate(world.facts):     # a door seen somewhere but gating nothing
         marks.setdefault(i, list(pos[min(f.revealed_at)]) if f.revealed_at else [0, 0])
     xs, ys = [p[0] for p in pos.values()], [p[1] for p in pos.values()]
-    if backdrop is not None:
-        box = [-0.5, -0.5, backdrop.grid.width, backdrop.grid.height]
+    if backdrop is not None:    # the known area, not the canvas (a SLAM map is mostly unknown)
+        grid = backdrop.grid
+        left, right, top, bottom = known_area(
+            (x for cells in backdrop.cells.values() for x in cells), grid.width, grid.height)
+        box = [left, top, right - left, bottom - top]
     else:
         box = [min(xs), min(ys), max(xs) - min(xs), max(ys) - min(ys)]
-    unit = max(box[2], box[3], 1) / (math.sqrt(len(world.regions)) + 1)
+    unit = max(box[2], box[3], 1) / max(math.sqrt(len(world.regions)) + 1,
+                                        ON_MAP if backdrop is not None else 0)
     pad = unit * 0.6 if backdrop is None else 0
+    points = [marks[i] for i in range(len(world.facts))]
     return {"at": [[round(pos[n][0], 2), round(pos[n][1], 2)] for n in world.region_names],
-            "passages": lines, "marks": [marks[i] for i in range(len(world.facts))],
+            "passages": lines, "marks": points,
             "walls": _walls(backdrop.grid) if backdrop is not None else [],
-            "box": [box[0] - pad, box[1] - pad, box[2] + 2 * pad, box[3] + 2 * pad],
-            "unit": round(unit, 3), "on_map": backdrop is not None}
+            "box": [round(box[0] - pad, 2), round(box[1] - pad, 2), round(box[2] + 2 * pad, 2),
+                    round(box[3] + 2 * pad, 2)],
+            "unit": round(unit, 3), "mark": round(mark_size(points, MARK * unit), 3),
+            "on_map": backdrop is not None}
+
+
+MARK = 0.3   # a fact's mark, in the page's unit, where the marks are far enough apart
+ON_MAP = 10  # on a map, the page's unit is at most a tenth of the known area: a few rooms
+             # on a map are not a few boxes on a page, and the map shows their size
+
+
+def mark_size(points: list, largest: float) -> float:
+    """The side of the facts' square marks: ``largest``, or less where two marks would
+    overlap (nine doors between pillars are nine squares, not one blob)."""
+    gaps = [max(abs(p[0] - q[0]), abs(p[1] - q[1])) for i, p in enumerate(points)
+            for q in points[i + 1:]]
+    return min([largest] + [0.8 * g for g in gaps if g > 0])
 
 
 def _walls(grid) -> list[list[int]]:

@@ -10,14 +10,14 @@ target's directory, then moved over the target with ``os.replace``; on any failu
 temporary file is removed and the target is untouched.
 """
 
-from symreg.outputs.plot.drawing import (CLOSED_C, DPI, RUN_SIZE, crossing, layout, leg, passages,
-                                         save_atomic)
+from symreg.outputs.plot.drawing import (CLOSED_C, DPI, RUN_SIZE, crossing, known_area, layout,
+                                         leg, passages, save_atomic)
 from symreg.outputs.plot.runs import DOOR_NAMES, LARGE, plot_run, run_figure
 from symreg.outputs.plot.comparisons import COMPARISON_SIZE, comparison_figure, plot_comparison
 from symreg.outputs.plot.bench import BENCH_SIZE, bench_figure, plot_bench
 from symreg.outputs.plot.decomposition import decomposition_figure, plot_decomposition
 
 __all__ = ["BENCH_SIZE", "CLOSED_C", "COMPARISON_SIZE", "DOOR_NAMES", "DPI", "LARGE", "RUN_SIZE",
-           "bench_figure", "comparison_figure", "crossing", "decomposition_figure", "layout",
-           "leg", "passages", "plot_bench", "plot_comparison", "plot_decomposition", "plot_run",
-           "run_figure", "save_atomic"]
+           "bench_figure", "comparison_figure", "crossing", "decomposition_figure",
+           "known_area", "layout", "leg", "passages", "plot_bench", "plot_comparison",
+           "plot_decomposition", "plot_run", "run_figure", "save_atomic"]

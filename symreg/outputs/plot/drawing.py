@@ -119,14 +119,22 @@ def extent(points: Iterable[tuple[float, float]]) -> float:
                max(p[1] for p in pts) - min(p[1] for p in pts))
 
 
-def crop(ax, cells: Iterable[tuple[int, int]], width: int, height: int) -> None:
-    """Frame ``ax`` (rows downwards) on the bounding box of ``cells`` with a margin of 3 % of
-    the map, within the map: a SLAM map is mostly unknown around a small known area."""
+def known_area(cells: Iterable[tuple[int, int]], width: int,
+               height: int) -> tuple[float, float, float, float]:
+    """(left, right, top, bottom) of the bounding box of ``cells`` with a margin of 3 % of the
+    map, within the map: a SLAM map is mostly unknown around a small known area."""
     cells = list(cells) or [(0, 0), (height - 1, width - 1)]
     rows, cols = [r for r, _ in cells], [c for _, c in cells]
     margin = 0.03 * max(width, height)
-    ax.set_xlim(max(-0.5, min(cols) - margin), min(width - 0.5, max(cols) + margin))
-    ax.set_ylim(min(height - 0.5, max(rows) + margin), max(-0.5, min(rows) - margin))
+    return (max(-0.5, min(cols) - margin), min(width - 0.5, max(cols) + margin),
+            max(-0.5, min(rows) - margin), min(height - 0.5, max(rows) + margin))
+
+
+def crop(ax, cells: Iterable[tuple[int, int]], width: int, height: int) -> None:
+    """Frame ``ax`` (rows downwards) on the ``known_area`` of ``cells``."""
+    left, right, top, bottom = known_area(cells, width, height)
+    ax.set_xlim(left, right)
+    ax.set_ylim(bottom, top)
 
 
 def save_atomic(fig, path: str | os.PathLike) -> Path:
