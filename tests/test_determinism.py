@@ -52,7 +52,9 @@ def test_solve_is_deterministic(spec, method, tmp_path):
 
 
 def test_compare_is_deterministic():
-    spec = str(SPECS[0])
-    first = without_measurements(run(["compare", spec, "--json"], "0"))
-    again = without_measurements(run(["compare", spec, "--json", "--backend", "autoref"], "7"))
+    """Every method named: without --methods the paper's row is left out by the clock."""
+    spec, every = str(SPECS[0]), ["--methods", "exact,worst-case,optimistic,paper"]
+    first = without_measurements(run(["compare", spec, *every, "--json"], "0"))
+    again = without_measurements(run(["compare", spec, *every, "--json", "--backend", "autoref"],
+                                     "7"))
     assert first == again
