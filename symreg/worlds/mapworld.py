@@ -105,14 +105,48 @@ def to_world(dec: Decomposition, doors: int | str = "all", seed: int = 0, task: 
     cell (default: of the first free cell, row-major, of the largest part of the free space);
     ``where_possible``: the task is owed only where it can be done (``task ... where
     possible``)."""
-    from symreg.automaton import TaskError, translate
-
     grid, areas = dec.grid, dec.areas
     if not areas:
         raise SymregError(f"{grid.path}: the map has no free cell")
     rng = random.Random(seed)
+    start_area, named, seeded = _placed(dec, task, labels or {}, start, rng)
+
+    count = _door_count(doors, dec.doorways)
+    needed = _needed(len(areas), dec.passages, start_area, set(named), rng)
+    spare = [d for d in range(dec.doorways) if d not in needed]
+    order = rng.sample(spare, len(spare)) + rng.sample(sorted(needed), len(needed))
+    chosen = set(order[:count])
+
+    regions = tuple(Region(a.name, frozenset(named.get(i, ())), (float(a.anchor[1]),
+                                                                 float(a.anchor[0])))
+                    for i, a in enumerate(areas))
+    names = {d: dec.doorway_names[d] for d in sorted(chosen)}
+    edges = []
+    for p in dec.passages:
+        door = names.get(p.doorway)
+        a, b = areas[p.a].name, areas[p.b].name
+        edges += [Edge(a, b, p.cost, door), Edge(b, a, p.cost, door)]
+    k = len(names)
+    environments = (Environment("all_open", (OPEN,) * k), Environment("all_closed", (CLOSED,) * k),
+                    Environment("random", tuple(rng.choice((CLOSED, OPEN)) for _ in range(k))))
+    world = World(as_name(grid.name, "map_"), regions, areas[start_area].name, tuple(edges),
+                  tuple(Door(n) for n in names.values()), (), task, environments,
+                  where_possible=where_possible)
+    reach = _known_reach(world)
+    return Imported(world, dec, k, len(spare),
+                    all(r.name in reach for r in regions if r.labels), seeded,
+                    {n: d for d, n in names.items()}, dec.degenerate())
+
+
+def _placed(dec: Decomposition, task: str, labels: dict[str, Cell], start: Cell | None,
+            rng: random.Random) -> tuple[int, dict[int, set[str]], dict[str, str]]:
+    """Where the start and the task's propositions go: (the start's area, the propositions of
+    each area, the propositions placed in seeded rooms); each label in the start's part of the
+    map, or one sentence saying it is not."""
+    from symreg.automaton import TaskError, translate
+
+    grid, areas = dec.grid, dec.areas
     region_of = dec.region_of()
-    labels = labels or {}
 
     def region_at(cell: Cell, what: str) -> int:
         r, c = cell
@@ -160,32 +194,7 @@ def to_world(dec: Decomposition, doors: int | str = "all", seed: int = 0, task: 
             i = rng.choice(rooms)
             named.setdefault(i, set()).add(p)
             seeded[p] = areas[i].name
-
-    count = _door_count(doors, dec.doorways)
-    needed = _needed(len(areas), dec.passages, start_area, set(named), rng)
-    spare = [d for d in range(dec.doorways) if d not in needed]
-    order = rng.sample(spare, len(spare)) + rng.sample(sorted(needed), len(needed))
-    chosen = set(order[:count])
-
-    regions = tuple(Region(a.name, frozenset(named.get(i, ())), (float(a.anchor[1]),
-                                                                 float(a.anchor[0])))
-                    for i, a in enumerate(areas))
-    names = {d: dec.doorway_names[d] for d in sorted(chosen)}
-    edges = []
-    for p in dec.passages:
-        door = names.get(p.doorway)
-        a, b = areas[p.a].name, areas[p.b].name
-        edges += [Edge(a, b, p.cost, door), Edge(b, a, p.cost, door)]
-    k = len(names)
-    environments = (Environment("all_open", (OPEN,) * k), Environment("all_closed", (CLOSED,) * k),
-                    Environment("random", tuple(rng.choice((CLOSED, OPEN)) for _ in range(k))))
-    world = World(as_name(grid.name, "map_"), regions, areas[start_area].name, tuple(edges),
-                  tuple(Door(n) for n in names.values()), (), task, environments,
-                  where_possible=where_possible)
-    reach = _known_reach(world)
-    return Imported(world, dec, k, len(spare),
-                    all(r.name in reach for r in regions if r.labels), seeded,
-                    {n: d for d, n in names.items()}, dec.degenerate())
+    return start_area, named, seeded
 
 
 def _door_count(doors: int | str, doorways: int) -> int:
