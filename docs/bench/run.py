@@ -68,7 +68,7 @@ def row(name: str, command: str, scales: tuple[int, ...] = SCALES) -> Row:
     return Row(name, tuple(command.split()), scales)
 
 
-ANYTIME = "--time-limit 60 --timeout 150 --engines auto --methods exact optimistic"
+ANYTIME = "--time-limit 60 --timeout 150 --engines auto --methods exact"
 
 
 ROWS = (
@@ -102,7 +102,7 @@ ROWS = (
     row("ctp-anytime", "--family delaunay --sizes 10 12 20 --doors 100 --seeds 0 1 2 "
                        + ANYTIME, scales=(1,)),
     row("ctp-anytime-large", "--family delaunay --sizes 50 100 --doors 100 --seeds 0 1 2 "
-                             + ANYTIME.replace(" optimistic", ""), scales=(1,)),
+                             + ANYTIME, scales=(1,)),
     row("maps-anytime", "--family movingai --paired --sizes room-64-64-16 room-64-64-8 "
                         "--doors 31 82 --where-possible " + ANYTIME, scales=(1,)),
 )
