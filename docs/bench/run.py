@@ -59,7 +59,7 @@ class Row:
             a = args.pop(0)
             if a == "--time-limit":
                 args.pop(0)
-            elif a != "optimistic":
+            else:
                 out.append(a)
         return tuple(out)
 
@@ -255,9 +255,8 @@ ANYTIME_ROWS = ("ctp-anytime", "ctp-anytime-large", "maps-anytime")
 
 def anytime_table(runs: list[dict], stamps: list[str], measured: dict) -> list[str]:
     """The anytime rows: per world, what 60 s gave per seed (the regret proven at most U, the
-    least regret proven at least L), the median gap, the expected cost of the strategy beside
-    the optimistic traveller's (the CTP literature's baseline), and the exact solve at
-    ``BEFORE`` (no anytime answer there: its seconds, or the timeout)."""
+    least regret proven at least L), the median gap, the strategy's expected cost, and the
+    exact solve at ``BEFORE`` (no anytime answer there: its seconds, or the timeout)."""
     if not runs:
         return []
     by: dict[tuple, dict] = {}
@@ -269,7 +268,7 @@ def anytime_table(runs: list[dict], stamps: list[str], measured: dict) -> list[s
         if r["_where"] not in stamps:
             stamps.append(r["_where"])
     lines = ["| world | seeds | regret <= U, least >= L, per seed (60 s) | median gap | "
-             "expected cost: this, optimistic traveller (medians) | exact at " + BEFORE +
+             "expected cost (median) | exact at " + BEFORE +
              " | measured |", "|---|---|---|---:|---|---:|---|"]
     for key, cells in by.items():
         exact = sorted(cells.get("exact", []), key=lambda r: r["seed"])
@@ -278,13 +277,12 @@ def anytime_table(runs: list[dict], stamps: list[str], measured: dict) -> list[s
             is not None else (f"none, {r['lower_bound']}" if r["status"] == "ok"
                               else r["status"]) for r in exact)
         gaps = [r["gap"] for r in exact if r["status"] == "ok" and r.get("gap") is not None]
-        costs = [_median([r.get("expected_cost") for r in cells.get(m, [])])
-                 for m in ("exact", "optimistic")]
+        cost = _median([r.get("expected_cost") for r in exact])
         notes = ", ".join(str(stamps.index(w) + 1) for w in sorted(measured[key]))
         name = world_name(*key[:3]) + (", where possible" if key[3] else "")
         lines.append(f"| {name} | {spans([r['seed'] for r in exact])} | {per_seed or '-'} | "
                      f"{f'{100 * median(gaps):.1f} %' if gaps else '-'} | "
-                     f"{', '.join('-' if c is None else f'{c:.1f}' for c in costs)} | "
+                     f"{'-' if cost is None else f'{cost:.1f}'} | "
                      f"{seconds(cells.get('before exact', []), worst=True)} | {notes} |")
     return lines
 
