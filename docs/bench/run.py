@@ -7,7 +7,7 @@ page's generated block from the CSVs in docs/bench/current/.
     python docs/bench/run.py --before /tmp/old/bin/python --only city6   # the same rows with
                                                 # another tree's symreg, for the column beside
     python docs/bench/run.py --only ctp-anytime # the anytime rows (--time-limit 60): their own
-                                                # table (--before runs them without the limit)
+                                                # table
 
 Each CSV's commit, machine and date go to docs/bench/current/meta.json, so a table built from
 runs of several days says which row was measured where. Run it from the repository's root in an
@@ -255,8 +255,8 @@ ANYTIME_ROWS = ("ctp-anytime", "ctp-anytime-large", "maps-anytime")
 
 def anytime_table(runs: list[dict], stamps: list[str], measured: dict) -> list[str]:
     """The anytime rows: per world, what 60 s gave per seed (the regret proven at most U, the
-    least regret proven at least L), the median gap, the strategy's expected cost, and the
-    exact solve at ``BEFORE`` (no anytime answer there: its seconds, or the timeout)."""
+    least regret proven at least L), the median gap and the strategy's expected cost (the exact
+    solve without a limit is in the first table)."""
     if not runs:
         return []
     by: dict[tuple, dict] = {}
@@ -268,8 +268,7 @@ def anytime_table(runs: list[dict], stamps: list[str], measured: dict) -> list[s
         if r["_where"] not in stamps:
             stamps.append(r["_where"])
     lines = ["| world | seeds | regret <= U, least >= L, per seed (60 s) | median gap | "
-             "expected cost (median) | exact at " + BEFORE +
-             " | measured |", "|---|---|---|---:|---|---:|---|"]
+             "expected cost (median) | measured |", "|---|---|---|---:|---|---|"]
     for key, cells in by.items():
         exact = sorted(cells.get("exact", []), key=lambda r: r["seed"])
         per_seed = " · ".join(
@@ -282,8 +281,7 @@ def anytime_table(runs: list[dict], stamps: list[str], measured: dict) -> list[s
         name = world_name(*key[:3]) + (", where possible" if key[3] else "")
         lines.append(f"| {name} | {spans([r['seed'] for r in exact])} | {per_seed or '-'} | "
                      f"{f'{100 * median(gaps):.1f} %' if gaps else '-'} | "
-                     f"{'-' if cost is None else f'{cost:.1f}'} | "
-                     f"{seconds(cells.get('before exact', []), worst=True)} | {notes} |")
+                     f"{'-' if cost is None else f'{cost:.1f}'} | {notes} |")
     return lines
 
 

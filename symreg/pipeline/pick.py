@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from typing import Literal, Optional
 
 from symreg.engines.base import Capabilities
+from symreg.engines.search import SearchEngine
 from symreg.engines.search.product import reversible
 from symreg.errors import SymregError
 from symreg.model import Spec, World
@@ -70,8 +71,11 @@ def pick(spec: Spec, engine: str = "auto") -> Pick:
 
 
 def _undoable(spec: Spec) -> bool:
-    """The search's condition on a task where possible: every move can be undone."""
-    return not spec.world.where_possible or reversible(spec.world, spec.automaton)
+    """Whether the search may take the task as ``spec`` owes it: its capabilities take a task
+    where possible only where every move can be undone."""
+    return not spec.world.where_possible or \
+        SearchEngine.capabilities.where_possible == "anywhere" or \
+        reversible(spec.world, spec.automaton)
 
 
 def for_method(spec: Spec, picked: Pick, capabilities: Capabilities, method: str,
