@@ -242,7 +242,7 @@ def tables(meta: dict) -> str:
                      + " | ".join(cells_x1)
                      + f" | {seconds(cells.get(('before-auto', 1), []), worst=True)}"
                      + f" | {x10} | {regrets or '-'} | {notes} |")
-    lines += ["", *anytime_table(anytime, stamps, measured), ""]
+    lines += ["", *anytime_table(anytime, stamps), ""]
     for i, stamp in enumerate(stamps, 1):
         w = json.loads(stamp)
         lines.append(f"{i}. commit {w.get('commit', '?')}, {w.get('machine', '?')}, "
@@ -253,17 +253,17 @@ def tables(meta: dict) -> str:
 ANYTIME_ROWS = ("ctp-anytime", "ctp-anytime-large", "maps-anytime")
 
 
-def anytime_table(runs: list[dict], stamps: list[str], measured: dict) -> list[str]:
+def anytime_table(runs: list[dict], stamps: list[str]) -> list[str]:
     """The anytime rows: per world, what 60 s gave per seed (the regret proven at most U, the
     least regret proven at least L), the median gap and the strategy's expected cost (the exact
     solve without a limit is in the first table)."""
     if not runs:
         return []
     by: dict[tuple, dict] = {}
+    measured: dict[tuple, set] = {}
     for r in runs:
         key = (r["family"], r["size"], r["doors"], r.get("where_possible", False))
-        engine = ("before " if r["engine"].startswith("before-") else "") + r["method"]
-        by.setdefault(key, {}).setdefault(engine, []).append(r)
+        by.setdefault(key, {}).setdefault(r["method"], []).append(r)
         measured.setdefault(key, set()).add(r["_where"])
         if r["_where"] not in stamps:
             stamps.append(r["_where"])
