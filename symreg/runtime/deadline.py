@@ -168,8 +168,16 @@ def alarm(seconds: float, message: str):
     """ResourceLimit(message) once ``seconds`` have passed (at the next bytecode: see the
     module docstring)."""
     # the child ends by itself now: not killed as it says so
-    previous = signal.signal(signal.SIGALRM, _raising(lambda: ResourceLimit(message),
-                                                      lambda: _send({"finished": True})))
+    with _armed(seconds, _raising(lambda: ResourceLimit(message),
+                                  lambda: _send({"finished": True}))):
+        yield
+
+
+@contextmanager
+def _armed(seconds: float, handler):
+    """SIGALRM handled by ``handler`` in ``seconds``; the previous handler back, and the
+    timer off, on the way out."""
+    previous = signal.signal(signal.SIGALRM, handler)
     signal.setitimer(signal.ITIMER_REAL, max(seconds, 1e-3))
     try:
         yield
@@ -191,12 +199,9 @@ def budget(seconds: float):
         yield
         return
     start = time.monotonic()
-    previous = signal.signal(signal.SIGALRM, _raising(OverBudget))
-    signal.setitimer(signal.ITIMER_REAL, max(seconds, 1e-3))
     try:
-        yield
+        with _armed(seconds, _raising(OverBudget)):
+            yield
     finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
         if outer:
             signal.setitimer(signal.ITIMER_REAL, max(outer - (time.monotonic() - start), 1e-3))
