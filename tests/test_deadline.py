@@ -64,25 +64,22 @@ def test_a_bug_in_the_child_shows_its_traceback_and_exits_3(capsys):
     assert err.startswith("Traceback") and "ZeroDivisionError: a bug" in err
 
 
-def test_the_alarm_waits_until_an_import_is_over(tmp_path, monkeypatch, capsys):
+def test_the_alarm_waits_until_an_import_is_over(tmp_path, monkeypatch):
+    """The alarm goes off while the module still runs its body; the module must be whole
+    when the limit comes out (a half-made module would have left ``sys.modules``)."""
     (tmp_path / "slow_module.py").write_text(
-        "import time\nstart = time.monotonic()\nwhile time.monotonic() - start < 0.1:\n"
+        "import time\nstart = time.monotonic()\nwhile time.monotonic() - start < 0.2:\n"
         "    pass\ncomplete = True\n")
     monkeypatch.syspath_prepend(str(tmp_path))
-
-    def importing() -> int:
-        try:
-            import slow_module
-            # one write: the alarm held back by the import may fire at the next bytecode
-            sys.stdout.write(f"complete: {slow_module.complete}\n")
+    monkeypatch.delitem(sys.modules, "slow_module", raising=False)
+    with pytest.raises(ResourceLimit, match="the limit"):
+        with deadline.alarm(0.02, "the limit"):
+            import slow_module  # noqa: F401
             while True:
                 pass
-        except ResourceLimit as limit:
-            print(limit, file=sys.stderr)
-            return 2
+    assert sys.modules["slow_module"].complete
+    del sys.modules["slow_module"]
 
-    assert deadline.run(importing, 0.05, lambda _: None) == 2
-    assert capsys.readouterr() == ("complete: True\n", "the time limit of 0.05 s was reached\n")
 
 def test_the_alarm_comes_out_of_lark_as_the_limit(monkeypatch):
     """Lark builds its grammar with transformers that call transformers: an alarm in there
