@@ -7,8 +7,10 @@ task stage without Spot (regions, labels, hidden facts, the automaton's step tab
 BDDs as a node table: ``moves`` S(x, q, K, x'), ``stop`` (accepting vertices) and ``reachable``
 (the vertices the strategy visits in some world; the exported diagram leaves the rest out); a
 task where possible adds ``impossible``, the visited vertices where the robot stops knowing the
-task impossible. Node tables are built by Shannon expansion in the layout's variable order, so
-a file does not depend on the BDD package or on how it reordered.
+task impossible. An anytime answer past what a table can hold adds ``rule``: the exploration
+rule (``symreg.explore``) decides wherever ``moves`` has none, and ``moves`` is the table of
+proven moves near the start. Node tables are built by Shannon expansion in the layout's variable
+order, so a file does not depend on the BDD package or on how it reordered.
 """
 
 from __future__ import annotations
@@ -22,7 +24,8 @@ from typing import Optional
 from symreg.vocabulary import TIE_BREAKS, TIED_METHODS
 from symreg.errors import StrategyFileError, SymregError
 from symreg.runtime.files import write_atomic
-from symreg.model import World
+from symreg.explore import NAME as EXPLORE, Explore
+from symreg.model import OPEN, World
 from symreg.engines.symbolic.arena import SymbolicArena
 from symreg.bdd.backend import Backend
 from symreg.bdd.encoding import Encoding, Layout, code
@@ -150,6 +153,8 @@ def dumps(solution, engine) -> str:
                             for q in range(dfa.num_states)]},
         "bdd": {"nodes": nodes, "roots": roots},
     }
+    if solution.strategy.rule is not None:
+        doc["rule"] = solution.strategy.rule.to_json()
     doc["digest"] = content_digest(doc)
     return json.dumps(doc, sort_keys=True, separators=(",", ":")) + "\n"
 
@@ -329,12 +334,31 @@ def _cross_references(doc: dict) -> Optional[str]:
     if "tie_break" in doc and (doc["tie_break"] not in TIE_BREAKS
                                or doc["method"] not in TIED_METHODS):
         return f"its tie-break {doc['tie_break']!r} is not one a {doc['method']} strategy has"
+    if "rule" in doc:
+        problem = _rule_problem(doc["rule"], facts, len(regions))
+        if problem:
+            return problem
     values = doc["values"]
     if not all(v is None or type(v) in (int, float) or v in ("inf", "-inf")
                for k, v in values.items() if k not in CERTIFICATE):
         return "its values are not numbers"
     if not all(isinstance(values[k], CERTIFICATE[k]) for k in values if k in CERTIFICATE):
         return "its certificate (optimal, lower bound, gap, why it stopped) is malformed"
+    return None
+
+
+def _rule_problem(rule, facts: list, regions: int) -> Optional[str]:
+    """What does not fit in a file's exploration rule (``symreg.explore``), or None."""
+    doors = len(facts)
+    if not (isinstance(rule, dict) and rule.get("name") == EXPLORE
+            and all(kind == "door" for _, kind, _, _ in facts)
+            and isinstance(rule.get("out"), list) and len(rule["out"]) == regions
+            and all(isinstance(ps, list) and all(
+                isinstance(p, list) and len(p) == 3 and all(type(n) is int for n in p)
+                and 0 <= p[0] < regions and p[1] >= 0
+                and (p[2] == 0 or (p[2] & (p[2] - 1) == 0 and 0 < p[2] < 1 << doors))
+                for p in ps) for ps in rule["out"])):
+        return f"its rule is not the {EXPLORE!r} rule over its regions and doors"
     return None
 
 
@@ -372,6 +396,11 @@ class Controller:
         self.bdd, roots = file.bdds(backend)
         self.moves = roots["moves"]
         self.impossible = roots.get("impossible", self.bdd.false)
+        self.rule = None    # the exploration rule, wherever the moves table has no move
+        if "rule" in doc:
+            seen = [sum(1 << f for f, fact in enumerate(self.facts) if name in fact[3])
+                    for name in self.regions]
+            self.rule = Explore.from_json(doc["rule"], seen, self.step_table, self.accepting)
         self.stop_reason: Optional[str] = None
         self.region: Optional[str] = None
         self.knowledge: list = [None] * len(self.facts)
@@ -442,15 +471,31 @@ class Controller:
         region, stage, knowledge = v
         return self.layout.assignment(self.regions.index(region), stage, tuple(knowledge))
 
+    def _by_rule(self, v: tuple) -> int:
+        """The rule's move at v (-1: stop), where the table has none (-2: no rule, or the
+        table's move)."""
+        if self.rule is None or self.bdd.let(self._here(v), self.moves) != self.bdd.false:
+            return -2
+        region, stage, knowledge = v
+        known = sum(1 << f for f, value in enumerate(knowledge) if value is not None)
+        opened = sum(1 << f for f, value in enumerate(knowledge) if value == OPEN)
+        return self.rule.choose(self.regions.index(region), stage, known, opened)
+
     def gives_up(self, v: tuple) -> bool:
         """Whether the file stops at agent vertex v = (region, task stage, knowledge) because
-        the task, owed only where possible, is impossible in every world that agrees with it."""
-        return self.bdd.let(self._here(v), self.impossible) == self.bdd.true
+        the task, owed only where possible, is impossible in every world that agrees with it
+        (the rule stops only there)."""
+        if self.bdd.let(self._here(v), self.impossible) == self.bdd.true:
+            return True
+        return v[1] not in self.accepting and self._by_rule(v) == -1
 
     def choose(self, v: tuple) -> Optional[str]:
         """The strategy's move at agent vertex v, without the controller's own state: the
         next region, or None where the file has none; what ``next`` follows, and what a view
         of every play walks."""
+        t = self._by_rule(v)
+        if t >= 0:
+            return self.regions[t]
         u = self.bdd.let(self._here(v), self.moves)
         if u == self.bdd.false:
             return None

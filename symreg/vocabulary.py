@@ -27,6 +27,10 @@ class Strategy(Protocol):
     """Implemented by ``explicit.TableStrategy``, ``symbolic.SymbolicStrategy`` and
     ``search.SearchStrategy``."""
 
+    rule: Optional[object]
+    """The exploration rule (``symreg.explore.Explore``) that decides wherever ``relation`` has
+    no move, or None: the relation is the whole strategy."""
+
     def choose(self, v: Vertex) -> Optional[str]:
         """The next region at agent vertex ``v``, or None to stop."""
 

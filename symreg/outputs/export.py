@@ -31,6 +31,7 @@ class _Diagram:
         self.bdd, roots = file.bdds()
         self.moves, self.stop, self.care = roots["moves"], roots["stop"], roots["reachable"]
         self.impossible = roots.get("impossible", self.bdd.false)   # a task where possible
+        self.rule = "rule" in doc    # where the table has no move, the exploration rule
         self.regions = [name for name, _ in doc["regions"]]
         L = self.layout
         stages = len(doc["stages"]["step"])
@@ -76,7 +77,7 @@ class _Diagram:
         elif impossible == self.bdd.true:
             label = "stop: the task is impossible here"
         elif moves == self.bdd.false:
-            label = "no move"
+            label = "explore (the rule decides from here)" if self.rule else "no move"
         else:
             pick = self.bdd.pick(moves, care_vars=list(self.layout.xp))
             label = f"go to {self.regions[self.layout.decode_next(pick)]}"
@@ -121,10 +122,15 @@ def _escape(text: str) -> str:
 def export(file: StrategyFile, fmt: str) -> str | bytes:
     """The strategy in ``fmt``: text for dot/json/dddmp, bytes for svg."""
     doc = file.doc
-    regret = doc["values"].get("regret")
+    values = doc["values"]
+    regret = values.get("regret")
     ties = f" (tie-break {file.tie_break})" if file.tie_break not in (None, "none") else ""
     title = f"{doc['world']}: {doc['method']} strategy{ties}, " + (
-        "does not guarantee the task" if regret is None else f"regret {regret}")
+        "does not guarantee the task" if regret is None else
+        f"regret {regret}" if values.get("optimal") is not False else
+        f"regret at most {regret}, not proven least (at least {values['lower_bound']})")
+    if "rule" in doc:
+        title += "; past its table, the exploration rule"
     if fmt == "dot":
         return _Diagram(file).dot(title)
     if fmt == "svg":

@@ -12,6 +12,7 @@ from dataclasses import replace
 from typing import Optional
 
 from symreg.engines.base import Delegated, Engine, EngineOptions, Limits
+from symreg.errors import SymregError
 from symreg.model import Spec
 from symreg.pipeline import expected
 from symreg.pipeline.certify import least_worst_case
@@ -101,9 +102,16 @@ class Solver:
 
     def evaluate(self, strategy: Strategy) -> Evaluation:
         """Any strategy's exact evaluation, by this solver's engine, or on BDDs where that
-        engine would visit too many knowledge states."""
+        engine would visit too many knowledge states (not a strategy with a rule: its BDD is
+        only the table near the start)."""
         evaluation = self.engine.evaluate(strategy)
-        return self.built("symbolic").evaluate(strategy) if evaluation is None else evaluation
+        if evaluation is not None:
+            return evaluation
+        if strategy.rule is not None:
+            raise SymregError("the strategy's plays are too many to value exactly (it explores "
+                              "by its rule past its table); its file's certificate bounds its "
+                              "regret")
+        return self.built("symbolic").evaluate(strategy)
 
     def run(self, strategy: Strategy, actual: tuple[int, ...], name: str = "") -> Run:
         return self.engine.run(strategy, actual, name)

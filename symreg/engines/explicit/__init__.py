@@ -25,6 +25,7 @@ class TableStrategy:
     """A positional strategy as a table vertex -> next region (None: stop)."""
 
     encoding = None  # a table, not a BDD: ``relation`` encodes it on demand
+    rule = None
 
     def __init__(self, table: dict[Vertex, Optional[str]], world, automaton):
         self.table, self.world, self.automaton = table, world, automaton

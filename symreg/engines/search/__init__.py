@@ -197,7 +197,7 @@ class SearchEngine(Answers):
                     self.budget)
         gap = None
         if limits is not None:
-            gap, game.test_limit = limits.gap, limits.tests
+            gap, game.test_limit, game.explore = limits.gap, limits.tests, self.arena.rule
             end = self._end(limits, start, SEARCH_SHARE)
             if end is not None:
                 game.stop = lambda: "time limit" if time.perf_counter() > end else None

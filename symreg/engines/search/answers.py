@@ -36,7 +36,11 @@ class Answers:
         t0 = time.perf_counter()
         chosen, evaluation, plays, way = None, None, None, "bound"
         if searched.upper < INF:
-            chosen = Chosen(game.choose, game.move)
+            if game.explore is None:
+                chosen = Chosen(game.choose, game.move)
+            else:       # a table near the start, the rule after it: a file can hold it
+                table = game.table(self.roots)
+                chosen = Chosen(lambda key: game.choose(key, table), table)
             deadline = self._end(limits, start, 1.0)
             with self.progress.phase("exact evaluation"):
                 plays = visit(self.arena, chosen.choose, self.roots,
@@ -61,7 +65,8 @@ class Answers:
         certificate = Certificate(int(lower), evaluation.regret, game.stopped, way != "bound")
         return Solution(world=self.world.name, method="exact", engine=self.name, winnable=True,
                         tie_break="none", evaluation=evaluation,
-                        strategy=SearchStrategy(self.arena, chosen.choose, chosen.table),
+                        strategy=SearchStrategy(self.arena, chosen.choose, chosen.table,
+                                                game.explore),
                         expected=self._expected(plays), seconds=sum(phases.values()),
                         stats=stats, certificate=certificate)
 

@@ -13,10 +13,11 @@ from dataclasses import dataclass
 from typing import Optional
 
 from symreg.automaton import TaskAutomaton
+from symreg.explore import Explore
 from symreg.model import World
 from symreg.engines.search.atoms import Atoms
 from symreg.engines.search.bounds import BestResponse, binds
-from symreg.engines.search.product import Product
+from symreg.engines.search.product import Product, reversible
 from symreg.engines.search.rows import Distances
 from symreg.engines.search.winning import WinningRegion
 
@@ -34,6 +35,10 @@ class Arena:
     graph: Product
     dist: Distances
     best: BestResponse
+    rule: Optional[Explore]
+    """Where the task is owed only where possible (in a reversible door world): what the
+    strategy does where no proven move is remembered, and the bound of a vertex with no sure
+    path (``symreg.explore``)."""
 
     def roots(self) -> list[Key]:
         """The start's vertices, after what standing there reveals."""
@@ -113,7 +118,9 @@ def build(world: World, dfa: TaskAutomaton, backend: str = "cudd",
     region = (WinningRegion(world, dfa, atoms.knowledge, backend, max_memory)
               if binding and not atoms.monotone else None)
     best = BestResponse(graph, atoms, dist, world.where_possible, binding, region)
-    return Arena(world, atoms, graph, dist, best)
+    rule = (Explore(graph.out, atoms.seen, graph.step, graph.accepting)
+            if world.where_possible and reversible(world, dfa) else None)
+    return Arena(world, atoms, graph, dist, best, rule)
 
 
 def binding(world: World, dfa: TaskAutomaton) -> bool:

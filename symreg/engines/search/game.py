@@ -74,7 +74,8 @@ class Game(Interval):
         as good as any for a start: an incumbent), and may end early with the proven lower bound, ``stopped`` saying why
         (``root_upper`` is then what the remembered moves prove)."""
         anytime = self.stop is not None or self.test_limit is not None or gap is not None
-        lo, hi = max(self.lower(v) for v in roots), INF
+        lo = max(self.lower(v) for v in roots)
+        hi = self.root_upper(roots) if anytime else INF  # (the rule's bound: an incumbent)
         walked, step, walk = 0, 1, ANYTIME_WALK if anytime else WALK
         while lo < hi:
             if anytime and self._close_enough(roots, lo, min(hi, self.root_upper(roots)), gap):
@@ -236,13 +237,31 @@ class Game(Interval):
             key = (nxt, known, opened)
 
     # ----- the strategy ------------------------------------------------------------------
+    def table(self, roots: list[Key]) -> dict[Key, int]:
+        """The remembered moves the strategy follows from ``roots`` until a vertex has none:
+        with the exploration rule elsewhere, a strategy no worse than every bound proven
+        (a remembered bound is at most the rule's; docs/design.md, "The exploration rule")."""
+        table: dict[Key, int] = {}
+        todo = list(roots)
+        while todo:
+            key = todo.pop()
+            t = self.move.get(key)
+            if t is None or key in table:
+                continue
+            table[key] = t
+            todo.extend(self.arena.after(key, t))
+        return table
+
     def choose(self, key: Key, moves: Optional[dict] = None) -> int:
         """The remembered move (in ``moves``, a copy of ``move`` taken earlier, if given), else
-        the first step of the sure-edge plan (-1: stop)."""
+        the exploration rule's where an anytime search bounds by it, else the first step of the
+        sure-edge plan (-1: stop)."""
         t = (self.move if moves is None else moves).get(key)
         if t is not None:
             return t
-        s, _, opened = key
+        s, known, opened = key
+        if self.explore is not None:
+            return self.explore.choose(*divmod(s, self.arena.graph.nq), known, opened)
         if s % self.arena.graph.nq in self.arena.graph.accepting:
             return -1
         return self.dist.plan(opened, s)

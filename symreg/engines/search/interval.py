@@ -18,6 +18,10 @@ class Interval:
         self.hi: dict[Key, float] = {}
         self.probed: dict[Key, int] = {}   # the gates shut so far (-1: every one)
         self.probe = not cost_game and not arena.best.binding
+        self.explore = None
+        """The exploration rule whose bound a vertex with no sure path gets (an anytime search
+        sets it: in an exact one the loose bound answers tests a proof would answer tighter,
+        and the search makes more of them)."""
 
     def bounds(self, key: Key) -> tuple[float, float]:
         """The proven interval, first [L, U]."""
@@ -113,8 +117,9 @@ class Interval:
 
     def upper(self, key: Key) -> float:
         """The proven upper bound, first U = d_pess - B(K): the sure-edge plan costs d_pess,
-        and B only grows along a play. Computed only for vertices a test reaches (most
-        vertices are only ranked by L)."""
+        and B only grows along a play; with no sure path, where possible, what the exploration
+        rule costs at most. Computed only for vertices a test reaches (most vertices are only
+        ranked by L)."""
         hi = self.hi.get(key)
         if hi is None:
             s, known, opened = key
@@ -127,8 +132,10 @@ class Interval:
                     return 0
             if not won:                 # outside W
                 hi = self.lo[key] = INF
-            elif sure == INF:           # W, where the robot must look first: no plan yet
-                hi = INF
+            elif sure == INF:           # W, where the robot must look first: the rule's bound
+                rule = self.explore     # (the play may stop: B >= 0 is not subtracted)
+                x, q = divmod(s, self.arena.graph.nq)
+                hi = INF if rule is None else rule.bound(x, q, known, opened)
             else:
                 hi = sure - (0 if self.cost_game else self.payoff(known & ~opened))
             self.hi[key] = hi

@@ -11,6 +11,7 @@ from __future__ import annotations
 from typing import Callable, Optional
 
 from symreg.engines.base import relation_by_play
+from symreg.explore import Explore
 from symreg.engines.search.arena import Arena, Key
 from symreg.engines.search.bounded import deferred_step, remembered_at
 
@@ -22,16 +23,24 @@ class SearchStrategy:
     encoding = None  # not a BDD: ``relation`` encodes the vertices it visits
 
     def __init__(self, arena: Arena, choose_key: Callable[[Key], int],
-                 table: Optional[dict] = None):
-        self.arena, self.choose_key, self.table = arena, choose_key, table
+                 table: Optional[dict] = None, rule: Optional[Explore] = None):
+        """``rule``: the exploration rule decides wherever ``table`` has no move (a table
+        that ``Game.table`` closed under its own moves)."""
+        self.arena, self.choose_key, self.table, self.rule = arena, choose_key, table, rule
 
     def choose(self, v) -> Optional[str]:
         t = self.choose_key(self.arena.key_of(v))
         return None if t < 0 else self.arena.world.region_names[t]
 
     def relation(self, enc):
-        """S(x, q, K, x') on the vertices it visits."""
+        """S(x, q, K, x') on the vertices it visits; with a rule, on its table's."""
         a = self.arena
+        if self.rule is not None:
+            moves, nq = enc.bdd.false, a.graph.nq
+            for (s, known, opened), t in self.table.items():
+                moves |= enc.bdd.cube(enc.layout.move(s // nq, s % nq,
+                                                      a.atoms.knowledge(known, opened), t))
+            return moves
         g, atoms = a.graph, a.atoms
         if self.table is None or not atoms.monotone or a.world.where_possible:
             return relation_by_play(self, a.world, g.dfa, enc)

@@ -26,6 +26,8 @@ from symreg.engines.symbolic.paper import algorithm1
 class SymbolicStrategy:
     """A positional strategy as a BDD S(x, q, K, x') (``moves``); it stops at accepting vertices."""
 
+    rule = None
+
     def __init__(self, enc: Encoding, moves):
         self.encoding, self.moves = enc, moves
 

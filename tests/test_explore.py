@@ -1,0 +1,127 @@
+"""The exploration rule (``symreg.explore``) and the strategies that end in it.
+
+In every world of random Canadian Traveller graphs (every edge uncertain, the task owed where
+possible), the rule ends with the task done or at a hopeless knowledge, and at every vertex of
+its play what it still pays is at most its bound there. An anytime answer whose table ends in
+the rule is a strategy file that a controller runs as the engine's strategy, with a regret
+(every world, brute force) within its certificate.
+"""
+
+from __future__ import annotations
+
+import json
+import random
+
+import pytest
+
+from symreg.api import make_engine
+from symreg.engines.base import Limits
+from symreg.engines.explicit.evaluate import evaluate
+from symreg.engines.search.arena import build
+from symreg.errors import StrategyFileError
+from symreg.reason import hopeless
+from symreg.strategy import Controller, content_digest, execute, read, save
+from symreg.worlds.ctp import to_world
+from symreg.worlds.generate import as_spec, delaunay
+from helpers import random_graph
+
+
+def graphs(count: int, smallest: int = 4, largest: int = 6):
+    for seed in range(count):
+        rng = random.Random(seed)
+        if seed % 2:
+            yield as_spec(to_world(delaunay(rng.randint(smallest, largest), seed=seed)))
+        else:
+            yield as_spec(to_world(random_graph(rng, rng.randint(smallest, largest - 1))))
+
+
+@pytest.mark.parametrize("spec", list(graphs(16)), ids=lambda s: s.world.name)
+def test_the_rule_ends_and_costs_at_most_its_bound_everywhere(spec):
+    world, dfa = spec.world, spec.automaton
+    arena = build(world, dfa)
+    rule, atoms, nq = arena.rule, arena.atoms, arena.graph.nq
+    assert rule is not None
+    for actual in world.all_environments():
+        region = world.start
+        q = dfa.step(dfa.initial, world.labels(region))
+        k = next(world.reveal_in(world.no_knowledge, region, actual))
+        trail = []      # (bound at the vertex, cost so far)
+        cost = 0
+        while True:
+            x = world.region_index[region]
+            known, opened = atoms.masks(k)
+            trail.append((rule.bound(x, q, known, opened), cost))
+            t = rule.choose(x, q, known, opened)
+            if t < 0:
+                break
+            target = world.region_names[t]
+            edge = next(e for e in world.out_edges[region]
+                        if e.target == target and world.exists(e, k))
+            cost += edge.cost
+            region, q = target, dfa.step(q, world.labels(target))
+            k = next(world.reveal_in(k, region, actual))
+            assert len(trail) <= len(world.edges) * (len(world.facts) + 2), "the rule loops"
+        assert q in dfa.accepting or hopeless(world, dfa, k)
+        assert all(cost - spent <= bound for bound, spent in trail), (actual, trail, cost)
+
+
+def rule_answers(count: int):
+    """(spec, solution) of anytime answers that end in the rule, at a few test budgets."""
+    for spec in graphs(count, 5, 6):
+        engine = make_engine(spec, "search")
+        for tests in (0, 5, 40):
+            solution = engine.solve("exact", None, Limits(tests=tests))
+            if solution.strategy is not None and solution.strategy.rule is not None:
+                yield spec, engine, solution
+
+
+@pytest.mark.parametrize("spec, engine, solution", list(rule_answers(8)),
+                         ids=lambda x: getattr(getattr(x, "world", None), "name", ""))
+def test_a_file_ending_in_the_rule_runs_as_the_engines_strategy(spec, engine, solution,
+                                                                tmp_path):
+    world = spec.world
+    path = tmp_path / "s.json"
+    save(solution, engine, path)
+    file = read(path)
+    assert "rule" in file.doc and file.doc["values"]["regret"] == solution.regret
+    explicit = make_engine(spec, "explicit")
+    least = explicit.solve("exact", "none").regret
+    again = evaluate(explicit.engine.arena, explicit.engine.best, solution.strategy.choose)
+    worst = 0
+    for actual in world.all_environments():
+        controller = Controller(file)
+        path_taken, done, cost = execute(controller, world, actual)
+        assert path_taken == list(engine.run(solution.strategy, actual).path)
+        best = explicit.best_response_cost(actual)
+        worst = max(worst, cost - (best if done else 0))
+        assert done or controller.stop_reason is not None
+    c = solution.certificate
+    assert c.lower <= least <= again.regret == worst <= c.upper
+
+
+def test_with_no_test_at_all_the_answer_is_the_rule_and_its_bound():
+    """Past what a search can prove in time, the answer is still a certified strategy."""
+    spec = as_spec(to_world(delaunay(30, seed=0)))
+    engine = make_engine(spec, "search")
+    solution = engine.solve("exact", None, Limits(tests=0, seconds=3))  # (no exact value)
+    arena = engine.engine.arena
+    c = solution.certificate
+    assert solution.strategy is not None and solution.strategy.rule is not None
+    assert c.upper == max(arena.rule.bound(*divmod(s, arena.graph.nq), known, opened)
+                          for s, known, opened in arena.roots() if not
+                          arena.best.hopeless(known & ~opened))
+    assert not c.optimal and c.lower <= c.upper
+
+
+def test_a_damaged_rule_is_refused(tmp_path):
+    spec = as_spec(to_world(delaunay(6, seed=2)))
+    engine = make_engine(spec, "search")
+    solution = engine.solve("exact", None, Limits(tests=0))
+    path = tmp_path / "s.json"
+    save(solution, engine, path)
+    doc = json.loads(path.read_text())
+    doc["rule"]["out"][0][0][2] = 3       # a gate of two doors
+    doc["digest"] = content_digest(doc)
+    path.write_text(json.dumps(doc))
+    with pytest.raises(StrategyFileError, match="its rule is not the 'explore' rule"):
+        read(path)
