@@ -122,4 +122,3 @@ class Explore:
                     states.add(u)
                     todo.append(u)
         return states, list(costs.values())
-

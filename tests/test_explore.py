@@ -65,21 +65,15 @@ def test_the_rule_ends_and_costs_at_most_its_bound_everywhere(spec):
         assert all(cost - spent <= bound for bound, spent in trail), (actual, trail, cost)
 
 
-def rule_answers(count: int):
-    """(spec, solution) of anytime answers that end in the rule, at a few test budgets."""
-    for spec in graphs(count, 5, 6):
-        engine = make_engine(spec, "search")
-        for tests in (0, 5, 40):
-            solution = engine.solve("exact", None, Limits(tests=tests))
-            if solution.strategy is not None and solution.strategy.rule is not None:
-                yield spec, engine, solution
-
-
-@pytest.mark.parametrize("spec, engine, solution", list(rule_answers(8)),
-                         ids=lambda x: getattr(getattr(x, "world", None), "name", ""))
-def test_a_file_ending_in_the_rule_runs_as_the_engines_strategy(spec, engine, solution,
-                                                                tmp_path):
+@pytest.mark.parametrize("spec", list(graphs(8, 5, 6)), ids=lambda s: s.world.name)
+@pytest.mark.parametrize("tests", [0, 5, 40])
+def test_a_file_ending_in_the_rule_runs_as_the_engines_strategy(spec, tests, tmp_path):
     world = spec.world
+    engine = make_engine(spec, "search")
+    solution = engine.solve("exact", None, Limits(tests=tests))
+    if solution.strategy.rule is None:      # proven least: a table, as any exact strategy
+        assert solution.certificate.optimal
+        return
     path = tmp_path / "s.json"
     save(solution, engine, path)
     file = read(path)

@@ -99,10 +99,8 @@ ROWS = (
     row("maps-where-possible", "--family movingai --paired --sizes den101d maze-32-32-2 "
                                "maze-32-32-4 room-64-64-16 room-64-64-8 --doors 8 50 23 31 82 "
                                "--where-possible --engines auto --timeout 120", scales=(1,)),
-    row("ctp-anytime", "--family delaunay --sizes 10 12 20 --doors 100 --seeds 0 1 2 "
-                       + ANYTIME, scales=(1,)),
-    row("ctp-anytime-large", "--family delaunay --sizes 50 100 --doors 100 --seeds 0 1 2 "
-                             + ANYTIME, scales=(1,)),
+    row("ctp-anytime", "--family delaunay --sizes 12 20 50 100 --doors 100 "
+                       "--seeds 0 1 2 3 4 " + ANYTIME, scales=(1,)),
     row("maps-anytime", "--family movingai --paired --sizes room-64-64-16 room-64-64-8 "
                         "--doors 31 82 --where-possible " + ANYTIME, scales=(1,)),
 )
@@ -250,7 +248,7 @@ def tables(meta: dict) -> str:
     return "\n".join(lines)
 
 
-ANYTIME_ROWS = ("ctp-anytime", "ctp-anytime-large", "maps-anytime")
+ANYTIME_ROWS = ("ctp-anytime", "maps-anytime")
 
 
 def anytime_table(runs: list[dict], stamps: list[str]) -> list[str]:
