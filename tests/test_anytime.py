@@ -155,3 +155,16 @@ def test_compare_shows_what_an_anytime_row_proves():
     assert exact["lower_bound"] <= exact["regret"] and "optimal" not in planner
     table = format_comparison(rows)
     assert (f"<= {exact['regret']} (>= {exact['lower_bound']})" in table) == (not exact["optimal"])
+
+
+def test_compare_under_a_time_limit_leaves_out_a_row_that_cannot_stop_early():
+    """Only the exact method answers early: any other row gets the limit and is left out past
+    it, rather than holding the comparison (the paper's default budget is as before)."""
+    from argparse import Namespace
+    from symreg.cli.compare import _budget, paper_budget
+    args = Namespace(time_limit=3.0, methods=["exact", "worst-case", "paper"])
+    assert _budget(args, "exact", True, [])[0] is None
+    seconds, why = _budget(args, "worst-case", True, [])
+    assert seconds == 3.0 and "time limit of 3 s" in why
+    assert _budget(args, "paper", True, [])[0] == paper_budget([])
+    assert _budget(Namespace(time_limit=None, methods=[]), "worst-case", True, [])[0] is None

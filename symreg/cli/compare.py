@@ -2,7 +2,8 @@
 finished are shown when a limit stops the rest. By default the paper's Algorithm 1, run last,
 gets a budget (``paper_budget``): where it would take far longer than the other methods
 together (metric maps: seconds or minutes, where they take milliseconds), its row is left
-out and the command says so."""
+out and the command says so; with ``--time-limit`` so is every other method's that has not
+finished within it."""
 
 from __future__ import annotations
 
@@ -27,23 +28,20 @@ def paper_budget(rows) -> float:
 
 
 def compare_command(args) -> int:
-    rows, stopped, left_out = [], None, None
+    rows, stopped, left_out = [], None, []
     try:
         spec = load_spec(args.spec, args)
         default, args.methods = args.methods is None, args.methods or list(comparable(spec))
         engine = engine_for(args, spec)
         for method in list(args.methods):
-            budget = paper_budget(rows) if default and method == "paper" else None
+            budget, why = _budget(args, method, default, rows)
             try:
                 with nullcontext() if budget is None else deadline.budget(budget):
                     row, = compare_rows(spec, [method], engine, tie_break=args.tie_break,
                                         **anytime(args))
             except deadline.OverBudget:
                 args.methods.remove(method)
-                left_out = (f"{method} left out: Algorithm 1 had not finished after "
-                            f"{budget:g} s, where the other methods took "
-                            f"{sum(r.seconds for r in rows):.3f} s together; "
-                            f"--methods {','.join(args.methods + [method])} waits for it")
+                left_out.append(f"{method} left out: {why}")
                 continue
             rows.append(row)
             deadline.report(row.to_json())
@@ -58,10 +56,25 @@ def compare_command(args) -> int:
               if args.json else f"world {s.world}: no strategy guarantees the task: {s.reason}")
         return EXIT_UNWINNABLE
     code = show_comparison(args, [r.to_json() for r in rows])
-    for note in (left_out, stopped):
+    for note in (*left_out, stopped):
         if note is not None:
             print(note, file=sys.stderr)
     return EXIT_ERROR if code is None else code
+
+
+def _budget(args, method: str, default: bool, rows) -> tuple[float | None, str]:
+    """The seconds a row may take before it is left out, and what to say then: the paper's
+    by default (``paper_budget``); with ``--time-limit``, the limit for a method that cannot
+    stop early with an anytime answer (every one but exact)."""
+    if default and method == "paper":
+        budget = paper_budget(rows)
+        return budget, (f"Algorithm 1 had not finished after {budget:g} s, where the other "
+                        f"methods took {sum(r.seconds for r in rows):.3f} s together; "
+                        f"--methods {','.join(args.methods + [method])} waits for it")
+    if args.time_limit is not None and method != "exact":
+        return args.time_limit, (f"it had not finished at the time limit of "
+                                 f"{args.time_limit:g} s (only the exact method answers early)")
+    return None, ""
 
 
 def show_comparison(args, rows: list[dict]) -> int | None:
