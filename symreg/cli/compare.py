@@ -68,9 +68,10 @@ def _budget(args, method: str, default: bool, rows) -> tuple[float | None, str]:
     stop early with an anytime answer (every one but exact)."""
     if default and method == "paper":
         budget = paper_budget(rows)
+        others = [m for m in args.methods if m != method]
         return budget, (f"Algorithm 1 had not finished after {budget:g} s, where the other "
                         f"methods took {sum(r.seconds for r in rows):.3f} s together; "
-                        f"--methods {','.join(args.methods + [method])} waits for it")
+                        f"--methods {','.join(others + [method])} waits for it")
     if args.time_limit is not None and method != "exact":
         return args.time_limit, (f"it had not finished at the time limit of "
                                  f"{args.time_limit:g} s (only the exact method answers early)")
