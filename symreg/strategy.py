@@ -471,11 +471,14 @@ class Controller:
         region, stage, knowledge = v
         return self.layout.assignment(self.regions.index(region), stage, tuple(knowledge))
 
-    def _by_rule(self, v: tuple) -> int:
-        """The rule's move at v (-1: stop), where the table has none (-2: no rule, or the
-        table's move)."""
-        if self.rule is None or self.bdd.let(self._here(v), self.moves) != self.bdd.false:
-            return -2
+    def _next(self, v: tuple) -> int:
+        """The next region's index at v: the table's move, else the rule's where the file
+        has one (-1: none, or the rule stops)."""
+        u = self.bdd.let(self._here(v), self.moves)
+        if u != self.bdd.false:
+            return self.layout.decode_next(self.bdd.pick(u, care_vars=list(self.layout.xp)))
+        if self.rule is None:
+            return -1
         region, stage, knowledge = v
         known = sum(1 << f for f, value in enumerate(knowledge) if value is not None)
         opened = sum(1 << f for f, value in enumerate(knowledge) if value == OPEN)
@@ -487,20 +490,14 @@ class Controller:
         (the rule stops only there)."""
         if self.bdd.let(self._here(v), self.impossible) == self.bdd.true:
             return True
-        return v[1] not in self.accepting and self._by_rule(v) == -1
+        return self.rule is not None and v[1] not in self.accepting and self._next(v) < 0
 
     def choose(self, v: tuple) -> Optional[str]:
         """The strategy's move at agent vertex v, without the controller's own state: the
         next region, or None where the file has none; what ``next`` follows, and what a view
         of every play walks."""
-        t = self._by_rule(v)
-        if t >= 0:
-            return self.regions[t]
-        u = self.bdd.let(self._here(v), self.moves)
-        if u == self.bdd.false:
-            return None
-        pick = self.bdd.pick(u, care_vars=list(self.layout.xp))
-        return self.regions[self.layout.decode_next(pick)]
+        t = self._next(v)
+        return None if t < 0 else self.regions[t]
 
 
 def execute(controller: Controller, world: World, actual: tuple[int, ...]) -> tuple[list, bool, int]:

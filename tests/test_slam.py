@@ -170,21 +170,22 @@ def _places(draw, pixels: np.ndarray):
     return tuple(tuple(map(int, draw(st.sampled_from(free)))) for _ in range(2))
 
 
+def _keep_the_promise(tmp_path, pixels, options, data) -> None:
+    if (pixels == FREE).any():
+        check_import(tmp_path, pixels, options, _places(data.draw, pixels))
+
+
 @settings(max_examples=60)
 @given(occupancy(), imports(), st.data())
 def test_random_slam_maps_keep_the_promise(tmp_path, pixels, options, data):
-    if not (pixels == FREE).any():
-        return
-    check_import(tmp_path, pixels, options, _places(data.draw, pixels))
+    _keep_the_promise(tmp_path, pixels, options, data)
 
 
 @pytest.mark.slow
 @settings(max_examples=1000)
 @given(occupancy(), imports(), st.data())
 def test_random_slam_maps_keep_the_promise_long(tmp_path, pixels, options, data):
-    if not (pixels == FREE).any():
-        return
-    check_import(tmp_path, pixels, options, _places(data.draw, pixels))
+    _keep_the_promise(tmp_path, pixels, options, data)
 
 
 # ----- the cases of the user trial ---------------------------------------------------------------

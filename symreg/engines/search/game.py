@@ -69,10 +69,11 @@ class Game(Interval):
         walks up from the lower bound while its steps are few; a long walk (the regret far
         above L, as where no passage is sure) gallops, then bisects between the proven bounds
         (docs/bench/decisions.md, "Thresholds that gallop"). An anytime search (``stop``,
-        ``test_limit`` or ``gap`` set) walks fewer steps (they raise the lower bound cheaply),
-        then tests the ``ceiling`` where no strategy is proven yet (the first strategy it finds,
-        as good as any for a start: an incumbent), and may end early with the proven lower bound, ``stopped`` saying why
-        (``root_upper`` is then what the remembered moves prove)."""
+        ``test_limit`` or ``gap`` set) starts from the roots' proven upper bound (finite at
+        once with the exploration rule's bounds), walks fewer steps (they raise the lower bound
+        cheaply), then tests the ``ceiling`` where no strategy is proven yet (the first strategy
+        it finds: an incumbent), and may end early with the proven lower bound, ``stopped``
+        saying why (``root_upper`` is then what the remembered moves prove)."""
         anytime = self.stop is not None or self.test_limit is not None or gap is not None
         lo = max(self.lower(v) for v in roots)
         hi = self.root_upper(roots) if anytime else INF  # (the rule's bound: an incumbent)
