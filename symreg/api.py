@@ -9,9 +9,11 @@ import difflib
 import random
 import time
 from dataclasses import dataclass, replace
-from typing import Iterable, Iterator, Optional
+from typing import Iterable, Iterator, NamedTuple, Optional
 
 from symreg.engines.base import EngineOptions, Limits
+from symreg.engines.explicit.methods import free_space
+from symreg.pipeline import expected
 from symreg.pipeline.checks import check_tie_break
 from symreg.pipeline.pick import ENGINES
 from symreg.pipeline.solver import Solver
@@ -160,9 +162,11 @@ class Comparison:
     sample_seed: Optional[int] = None
     seconds: float = 0.0       # the solution's, and the runs in the environments
     run_seconds: float = 0.0   # the runs (or the walk over every play) alone
+    regret_seen: Optional[int] = None   # where the regret was not evaluated: its runs' largest
 
     def to_json(self) -> dict:
         s = self.solution.to_json()
+        estimated = ("expected_cost_ci95", "expected_cost_samples", "expected_cost_seed")
         return {"method": self.method, "world": s["world"], "tie_break": s["tie_break"],
                 "regret": s["regret"], "worst_case_cost": s["worst_case_cost"],
                 "best_case_cost": s["best_case_cost"], "mean_cost": self.mean_cost,
@@ -170,7 +174,8 @@ class Comparison:
                 "sample_seed": self.sample_seed,
                 "failed_named_environments": self.failed_named,
                 "claimed_regret": s.get("claimed_regret"),
-                **({"expected_cost": s["expected_cost"]} if "expected_cost" in s else {}),
+                **({"regret_seen": self.regret_seen} if self.regret_seen is not None else {}),
+                **{k: s[k] for k in ("expected_cost", *estimated) if k in s},
                 **{k: s[k] for k in ("optimal", "lower_bound", "gap") if k in s},
                 "seconds": round(self.seconds, 4), "run_seconds": round(self.run_seconds, 4)}
 
@@ -219,39 +224,80 @@ def compare_rows(spec: Spec, methods: Optional[Iterable[str]] = None, engine="au
             yield Comparison(method, solution, None, 0, spec.world.environment_count, [],
                              None, solution.seconds)
             continue
-        start = time.perf_counter()
-        mean_cost, failures, environments, sample_seed = _costs(
-            spec, solution.strategy.choose, limit, seed, solution.seconds)
-        named = [eng.run(solution.strategy, e.values, e.name) for e in spec.world.environments]
-        runs = time.perf_counter() - start
-        yield Comparison(method, solution, mean_cost, failures, environments,
-                         [r.environment for r in named if not r.finished], sample_seed,
-                         solution.seconds + runs, runs)
+        yield _row(spec, eng, solution, solution.strategy.choose, limit, seed)
 
 
-def _costs(spec: Spec, choose, limit: int, seed: int, solve_seconds: float) -> tuple:
-    """(mean cost where the task is done or stopped as it must, failures, environments, the
-    sample's seed or None): over every play where they are few (``play.every_play``), else
+def free_space_row(spec: Spec, engine="auto", backend: str = "cudd", seconds: float = 0.0,
+                   limit: int = 1000, seed: int = 0) -> Comparison:
+    """The optimistic method's row where its exact evaluation did not finish (``compare
+    --time-limit``): its plan needs no solve, a robot computes it online at any size
+    (``free_space``), so the row has its mean and expected cost over samples, and, for its
+    regret, the largest its sampled runs showed (a lower bound)."""
+    eng = _engine(spec, engine, backend)
+    solution = Solution(world=spec.world.name, method="optimistic", engine=eng.name,
+                        winnable=eng.winnable, seconds=seconds,
+                        reason="its regret was not evaluated within the time limit")
+    return _row(spec, eng, solution, free_space(spec.world, spec.automaton), limit, seed)
+
+
+def _row(spec: Spec, eng: Solver, solution: Solution, choose, limit: int,
+         seed: int) -> Comparison:
+    """A row: the solution with its strategy's mean cost and failures (``_costs``), its runs
+    in the named environments, and its expected cost estimated where the walk was too large;
+    the largest regret of its runs where its regret was not evaluated."""
+    start = time.perf_counter()
+    costs = _costs(spec, choose, limit, seed, solution.seconds,
+                   eng if solution.evaluation is None else None)
+    world, dfa = spec.world, spec.automaton
+    named = [eng.run(solution.strategy, e.values, e.name) if solution.strategy else
+             play_in(world, dfa, choose, e.values, e.name, eng.best_response_cost(e.values))
+             for e in world.environments]
+    if (solution.expected is None or solution.expected.value is None) and \
+            expected.applies(world) and not expected.unknown_chance(world):
+        solution = replace(solution, expected=expected.estimate(
+            world, dfa, choose, SAMPLE_SHARE * solution.seconds, seed))
+    runs = time.perf_counter() - start
+    return Comparison(solution.method, solution, costs.mean, costs.failures,
+                      costs.environments, [r.environment for r in named if not r.finished],
+                      costs.sample_seed, solution.seconds + runs, runs, costs.regret_seen)
+
+
+class Costs(NamedTuple):
+    mean: Optional[float | int]
+    failures: int
+    environments: int
+    sample_seed: Optional[int]
+    regret_seen: Optional[int]
+
+
+def _costs(spec: Spec, choose, limit: int, seed: int, solve_seconds: float,
+           regrets: Optional[Solver] = None) -> Costs:
+    """The mean cost where the task is done or stopped as it must, the failures, and the
+    largest regret of a run where ``regrets`` gives each run's best response: over every play where they are few (``play.every_play``), else
     over every environment where there are at most ``limit``, else over a seeded sample of
     at most ``limit``, cut at ``SAMPLE_SHARE`` of the solve's seconds (after ``MIN_SAMPLE``
     runs)."""
     world, dfa = spec.world, spec.automaton
-    plays = every_play(world, dfa, choose, PLAYS)
+    plays = every_play(world, dfa, choose, PLAYS) if regrets is None else None
     if plays is not None:
         done = [(r.cost, n) for r, n in plays if r.finished]
         count = sum(n for _, n in done)
-        return (_mean(sum(c * n for c, n in done), count),
-                sum(n for r, n in plays if not r.finished), world.environment_count, None)
+        return Costs(_mean(sum(c * n for c, n in done), count),
+                     sum(n for r, n in plays if not r.finished), world.environment_count,
+                     None, None)
     worlds, sample_seed = sample_environments(spec, limit, seed)
-    start, runs = time.perf_counter(), []
+    start, runs, seen = time.perf_counter(), [], None
     for w in worlds:
         if sample_seed is not None and len(runs) >= MIN_SAMPLE and \
                 time.perf_counter() - start > SAMPLE_SHARE * solve_seconds:
             break
-        runs.append(play_in(world, dfa, choose, w, "", None))
+        runs.append(play_in(world, dfa, choose, w, "", None if regrets is None
+                            else regrets.best_response_cost(w)))
+        if regrets is not None and runs[-1].finished:
+            seen = max(runs[-1].regret, -1 if seen is None else seen)
     costs = [r.cost for r in runs if r.finished]
-    return (_mean(sum(costs), len(costs)), sum(not r.finished for r in runs), len(runs),
-            sample_seed)
+    return Costs(_mean(sum(costs), len(costs)), sum(not r.finished for r in runs), len(runs),
+                 sample_seed, seen)
 
 
 def _mean(total: int, count: int) -> Optional[float | int]:

@@ -105,11 +105,16 @@ class Certificate:
 @dataclass(frozen=True)
 class ExpectedCost:
     """The strategy's expected cost over independent doors (``expected.py``), or None with
-    the reason it was not computed; ``seconds`` the walk took."""
+    the reason it was not computed; ``seconds`` the walk took. Where the walk was too large it
+    is estimated: the mean over ``samples`` runs in worlds drawn with the doors' probabilities
+    (seeded), ``ci95`` the half-width of its 95 % interval."""
 
     value: Optional[float]
     reason: Optional[str] = None
     seconds: float = 0.0
+    ci95: Optional[float] = None
+    samples: Optional[int] = None
+    seed: Optional[int] = None
 
 
 @dataclass(frozen=True)
@@ -266,6 +271,10 @@ class Solution(Shown):
             out["expected_cost"] = None if value is None else round(value, 6)
             if self.expected.reason:
                 out["expected_cost_reason"] = self.expected.reason
+            if self.expected.samples is not None:
+                out["expected_cost_ci95"] = round(self.expected.ci95, 6)
+                out["expected_cost_samples"] = self.expected.samples
+                out["expected_cost_seed"] = self.expected.seed
             out["expected_cost_seconds"] = round(self.expected.seconds, 4)
         if self.certificate is not None:
             out.update(self.certificate.to_json())

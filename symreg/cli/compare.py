@@ -3,7 +3,8 @@ finished are shown when a limit stops the rest. By default the paper's Algorithm
 gets a budget (``paper_budget``): where it would take far longer than the other methods
 together (metric maps: seconds or minutes, where they take milliseconds), its row is left
 out and the command says so; with ``--time-limit`` so is every other method's that has not
-finished within it."""
+finished within it, but the optimistic method's: its plan needs no solve, so its row then
+has what samples give (``free_space_row``)."""
 
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ from contextlib import nullcontext
 from symreg.runtime import deadline
 from symreg.errors import ResourceLimit
 from symreg.outputs.report import format_comparison
-from symreg.api import comparable, compare_rows
+from symreg.api import comparable, compare_rows, free_space_row
 from symreg.cli.common import (EXIT_ERROR, EXIT_OK, EXIT_UNWINNABLE, anytime, engine_for,
                                load_spec)
 
@@ -40,9 +41,11 @@ def compare_command(args) -> int:
                     row, = compare_rows(spec, [method], engine, tie_break=args.tie_break,
                                         **anytime(args))
             except deadline.OverBudget:
-                args.methods.remove(method)
-                left_out.append(f"{method} left out: {why}")
-                continue
+                if method != "optimistic" or args.time_limit is None:
+                    args.methods.remove(method)
+                    left_out.append(f"{method} left out: {why}")
+                    continue
+                row = free_space_row(spec, engine, seconds=budget)   # its plan needs no solve
             rows.append(row)
             deadline.report(row.to_json())
     except ResourceLimit as limit:  # keep the rows that finished, not the frames (BDDs)
@@ -65,7 +68,8 @@ def compare_command(args) -> int:
 def _budget(args, method: str, default: bool, rows) -> tuple[float | None, str]:
     """The seconds a row may take before it is left out, and what to say then: the paper's
     by default (``paper_budget``); with ``--time-limit``, the limit for a method that cannot
-    stop early with an anytime answer (every one but exact)."""
+    stop early with an anytime answer (every one but exact; the optimistic method's row is
+    then sampled, not left out)."""
     if default and method == "paper":
         budget = paper_budget(rows)
         others = [m for m in args.methods if m != method]

@@ -26,6 +26,8 @@ def solution_lines(s: Solution) -> list[str]:
     if ev.winning and ev.witness is None:   # a proven bound, not an evaluation
         lines.append("the strategy's regret is proven at most this; its plays were too many to "
                      "value in the time left")
+        if s.expected is not None:
+            lines.append(_expected(s.expected))
     elif ev.winning:
         lines.append(f"worst-case cost {ev.worst_case_cost}, best-case cost {ev.best_case_cost}"
                      + _ties(s))
@@ -62,7 +64,15 @@ def _stopped(reason: str | None) -> str:
 def _expected(e) -> str:
     if e.value is None:
         return f"expected cost not computed: {e.reason}"
+    if e.samples is not None:
+        return (f"expected cost {estimate_text(e.value, e.ci95)} (estimated: the mean of "
+                f"{e.samples} runs in worlds drawn with the doors' probabilities, seed "
+                f"{e.seed}, and its 95 % interval)")
     return f"expected cost {e.value:.3f} (every door closed independently, with its probability)"
+
+
+def estimate_text(value: float, ci95: float) -> str:
+    return f"~{value:.1f} ± {ci95:.1f}"
 
 
 def _ties(s: Solution) -> str:
@@ -124,7 +134,7 @@ def comparison_table(rows: list[dict], unfinished=()) -> tuple[list[list[str]], 
     for j in rows:
         table.append([j["method"], _regret_cell(j), _cell(j["worst_case_cost"]),
                       _cell(j["best_case_cost"]), _cell(j["mean_cost"]),
-                      *([_cell(j.get("expected_cost"), "{:.3f}")] if expected else []),
+                      *([_expected_cell(j)] if expected else []),
                       failures_cell(j), f"{j['seconds']:.3f}", f"{j.get('run_seconds', 0):.3f}"])
     for i, method in enumerate(unfinished):
         table.append([method, "time limit" if i == 0 else "not run", *["-"] * (len(header) - 2)])
@@ -136,6 +146,14 @@ def comparison_table(rows: list[dict], unfinished=()) -> tuple[list[list[str]], 
     if expected:
         notes.append("expected cost: over every world, each door closed independently with its "
                      "probability")
+    estimated = [j for j in rows if "expected_cost_ci95" in j]
+    if estimated:
+        notes.append(f"~E ± H: estimated, the mean of {_range(estimated)} runs in worlds drawn "
+                     f"with the doors' probabilities (seed {estimated[0]['expected_cost_seed']}) "
+                     "and its 95 % interval, where the strategy's plays are too many to walk")
+    if any(j["regret"] is None and "regret_seen" in j for j in rows):
+        notes.append(">= R (seen): its regret was not evaluated within the time limit; R is the "
+                     "largest regret of its runs in the sample, so its regret is at least R")
     if any(j.get("optimal") is False for j in rows):
         notes.append("<= U (>= L): an anytime answer, its regret proven at most U and the least "
                      "regret proven at least L")
@@ -151,7 +169,20 @@ def comparison_table(rows: list[dict], unfinished=()) -> tuple[list[list[str]], 
     return table, notes
 
 
+def _expected_cell(j: dict) -> str:
+    if "expected_cost_ci95" in j:
+        return estimate_text(j["expected_cost"], j["expected_cost_ci95"])
+    return _cell(j.get("expected_cost"), "{:.3f}")
+
+
+def _range(rows: list[dict]) -> str:
+    sizes = sorted({j["expected_cost_samples"] for j in rows})
+    return str(sizes[0]) if len(sizes) == 1 else f"{sizes[0]} to {sizes[-1]}"
+
+
 def _regret_cell(j: dict) -> str:
+    if j["regret"] is None and "regret_seen" in j:
+        return f">= {j['regret_seen']} (seen)"
     if j.get("optimal") is False:
         return f"<= {_cell(j['regret'])} (>= {j['lower_bound']})"
     return _cell(j["regret"])

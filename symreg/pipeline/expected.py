@@ -12,17 +12,26 @@ done, or, where possible, the strategy giving up) adds nothing more.
 
 from __future__ import annotations
 
+import random
 import time
 from typing import Optional
 
+from symreg.play import run
 from symreg.vocabulary import Strategy
-from symreg.model import CLOSED, Knowledge, World
+from symreg.model import CLOSED, OPEN, Knowledge, World
 from symreg.result import ExpectedCost
 
 FLOOR = 20_000
-"""Vertices always walked; beyond them the walk stops once it has taken ``SHARE`` of the
-solve's time: the figure should never cost more than the solve itself."""
-SHARE = 1.0
+"""Vertices always walked; beyond them the walk stops once it has taken half of ``SHARE`` of
+the solve's time, and the estimate that replaces it takes the other half: the figure should
+never cost more than twice the solve."""
+SHARE = 2.0
+RUNS = 30, 1000
+"""The estimate's runs: at least the first, then until its seconds are over, at most the
+second."""
+Z95 = 1.96
+"""The normal quantile of a 95 % interval: a mean of at least a hundred runs of costs within
+a bounded range is close enough to normal."""
 
 
 def applies(world: World) -> bool:
@@ -45,8 +54,8 @@ def unknown_chance(world: World) -> Optional[str]:
 def expected_cost(world: World, dfa, strategy: Strategy, seconds: float,
                   floor: int = FLOOR) -> ExpectedCost:
     """The expected cost of ``strategy`` from the start, or None with a reason: a door or a
-    pattern without probability, a loop, or more than ``floor`` vertices taking more than
-    ``seconds``."""
+    pattern without probability, a loop. Past ``floor`` vertices, once the walk has taken half
+    of ``seconds``, it is estimated instead, within the other half (``estimate``)."""
     start = time.perf_counter()
     missing = unknown_chance(world)
     if missing:
@@ -77,10 +86,8 @@ def expected_cost(world: World, dfa, strategy: Strategy, seconds: float,
             value[v] = cost + sum(w * value[u] for w, u in outcomes)
             stack.pop()
         else:
-            if len(moves) >= floor and time.perf_counter() - start > seconds:
-                return ExpectedCost(None, f"the strategy visits more than {len(moves)} "
-                                          f"knowledge states, too many to walk in the "
-                                          f"time the solve took", _since(start))
+            if len(moves) >= floor and time.perf_counter() - start > seconds / 2:
+                return estimate(world, dfa, strategy.choose, seconds, start=start)
             x, q, k = v
             target = None if q in dfa.accepting else strategy.choose(v)
             edge = next((e for e in world.out_edges[x] if e.target == target
@@ -98,6 +105,29 @@ def expected_cost(world: World, dfa, strategy: Strategy, seconds: float,
                 if u not in value:
                     stack.append(u)
     return ExpectedCost(sum(w * value[v] for w, v in roots), None, _since(start))
+
+
+def estimate(world: World, dfa, choose, seconds: float, seed: int = 0,
+             runs: tuple[int, int] = RUNS, start: Optional[float] = None) -> ExpectedCost:
+    """The expected cost estimated where the walk is too large: the mean cost of the
+    strategy's runs in worlds drawn with the doors' probabilities (seeded), with the half-width
+    of its 95 % interval; at least ``runs[0]`` runs, then until ``seconds`` (from ``start``)
+    are over, at most ``runs[1]``. A run that does not end as it must makes it None."""
+    start = time.perf_counter() if start is None else start
+    rng = random.Random(seed)
+    p_closed = [d.p_closed for d in world.doors]
+    costs: list[int] = []
+    while len(costs) < runs[1] and (len(costs) < runs[0] or _since(start) <= seconds):
+        actual = tuple(CLOSED if rng.random() < p else OPEN for p in p_closed)
+        r = run(world, dfa, choose, actual, "", None)
+        if not r.finished:
+            return ExpectedCost(None, "the strategy does not guarantee the task",
+                                _since(start))
+        costs.append(r.cost)
+    n = len(costs)
+    mean = sum(costs) / n
+    spread = (sum((c - mean) ** 2 for c in costs) / (n - 1)) ** 0.5 if n > 1 else 0.0
+    return ExpectedCost(mean, None, _since(start), Z95 * spread / n ** 0.5, n, seed)
 
 
 def _since(start: float) -> float:

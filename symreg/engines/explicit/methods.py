@@ -11,9 +11,10 @@
 from __future__ import annotations
 
 import heapq
-from typing import Optional
+from functools import lru_cache
+from typing import Callable, Optional
 
-from symreg.model import Knowledge
+from symreg.model import CLOSED, Knowledge
 from symreg.engines.explicit.arena import INF, Arena, Vertex, canonical
 from symreg.engines.explicit.evaluate import BestResponse
 
@@ -31,17 +32,27 @@ def worst_case(arena: Arena, tie_break: str = "none") -> Table:
 def optimistic(arena: Arena) -> Table:
     """At (x, q, K) take the first step of a shortest path in the world where every fact K does
     not know is as favourable as it can be (K is a static parameter of that plan)."""
-    world, dfa = arena.world, arena.automaton
-    plans: dict[Knowledge, dict] = {}
-    table: Table = {}
-    for v in arena.vertices:
+    plan = free_space(arena.world, arena.automaton)
+    return {v: plan(v) for v in arena.vertices if not arena.terminal(v)}
+
+
+def free_space(world, dfa, plans: int = 1024) -> Callable[[Vertex], Optional[str]]:
+    """The optimistic method as a rule a robot computes online, at any size: at (x, q, K) the
+    first step of ``optimistic_plan`` for K (None: stop). The last ``plans`` plans are kept; in
+    a door world T_opt(K) depends only on the doors K knows closed, so one plan serves every K
+    with the same ones."""
+    doors_only = not world.patterns
+
+    @lru_cache(maxsize=plans)
+    def plan(k: Knowledge) -> dict:
+        return optimistic_plan(world, dfa, k)
+
+    def choose(v: Vertex) -> Optional[str]:
         x, q, k = v
-        if arena.terminal(v):
-            continue
-        if k not in plans:
-            plans[k] = optimistic_plan(world, dfa, k)
-        table[v] = plans[k].get((x, q))
-    return table
+        if doors_only:
+            k = tuple(CLOSED if value == CLOSED else None for value in k)
+        return plan(k).get((x, q))
+    return choose
 
 
 def optimistic_plan(world, dfa, k: Knowledge) -> dict:

@@ -21,11 +21,10 @@ import resource
 import sys
 import time
 from dataclasses import replace
-from functools import lru_cache
 from typing import Callable, Optional
 
 from symreg.engines.base import Capabilities, Delegated, EngineOptions, Limits
-from symreg.engines.explicit.methods import optimistic_plan
+from symreg.engines.explicit.methods import free_space
 from symreg.engines.symbolic import SymbolicEngine
 from symreg.errors import ResourceLimit
 from symreg.model import Spec
@@ -38,7 +37,7 @@ from symreg.engines.search.bounded import bounded_evaluation
 from symreg.engines.search.answers import Answers
 from symreg.engines.search.evaluate import EVALUATION_BUDGET, Plays, visit
 from symreg.engines.search.records import Chosen, Evaluated, Searched
-from symreg.engines.search.game import Game, OverBudget
+from symreg.engines.search.game import Game, OverBudget, Stopped
 from symreg.engines.search.rows import INF
 from symreg.engines.search.strategy import SearchStrategy
 from symreg.engines.search.tiebreak import TieBreak
@@ -255,6 +254,10 @@ class SearchEngine(Answers):
                 f"the moves attaining the value need more than {tests} tests or {vertices} "
                 "vertices to compare; --engine symbolic breaks ties"),
                 plays=own)
+        except Stopped as stopped:      # an anytime solve's limit, after its value was proven
+            return Chosen(lambda key: game.choose(key, moves), moves,
+                          unbroken=f"the tie-break was stopped at the {stopped.reason}",
+                          plays=own)
         finally:
             game.budget = budget
         best = Chosen(tie.choose, {**game.move, **tie.choice}, score=score)
@@ -306,20 +309,16 @@ class SearchEngine(Answers):
         return Evaluated(strategy, sym.evaluate(strategy), "symbolic")
 
     def _free_space_plan(self):
-        """The optimistic method: the explicit engine's canonical plan in T_opt(K), per K; in
-        a door world T_opt(K) depends only on the doors K knows closed, so one plan serves
-        every K with the same ones."""
+        """The optimistic method: the explicit engine's canonical plan in T_opt(K), per K
+        (``explicit.methods.free_space``)."""
         world, g, atoms = self.world, self.arena.graph, self.arena.atoms
-        plan = lru_cache(maxsize=None)(lambda k: optimistic_plan(world, self.dfa, k))
+        plan = free_space(world, self.dfa)
 
         def choose(key: Key) -> int:
             x, q = divmod(key[0], g.nq)
             if q in g.accepting:
                 return -1
-            _, known, opened = key
-            k = atoms.knowledge(known & ~opened, 0) if atoms.monotone else \
-                atoms.knowledge(known, opened)
-            target = plan(k).get((world.region_names[x], q))
+            target = plan((world.region_names[x], q, atoms.knowledge(*key[1:])))
             return -1 if target is None else world.region_index[target]
         return choose
 

@@ -17,6 +17,11 @@ from symreg.engines.search.strategy import SearchStrategy
 from symreg.pipeline import expected
 from symreg.result import Certificate, Evaluation, ExpectedCost, Solution
 
+EVALUATION_SHARE = 0.9
+"""The share of an anytime solve's seconds by which the exact evaluation of its strategy ends
+(the search ends at ``SEARCH_SHARE``): the rest is for its expected cost, estimated where its
+plays are too many to walk (``expected.estimate``)."""
+
 
 class Answers:
     """The answers above, for ``SearchEngine`` (its arena, roots, world, phases, progress)."""
@@ -41,7 +46,7 @@ class Answers:
             else:       # a table near the start, the rule after it: a file can hold it
                 table = game.table(self.roots)
                 chosen = Chosen(lambda key: game.choose(key, table), table)
-            deadline = self._end(limits, start, 1.0)
+            deadline = self._end(limits, start, EVALUATION_SHARE)
             with self.progress.phase("exact evaluation"):
                 plays = visit(self.arena, chosen.choose, self.roots,
                               EVALUATION_BUDGET // self.arena.graph.states, deadline)

@@ -45,8 +45,8 @@ class Stopped(Exception):
 
 
 ANYTIME_WALK = 4
-"""Thresholds walked up from below in an anytime search before it gallops and bisects: a
-proven upper bound (an incumbent) early narrows the gap from both sides."""
+"""Thresholds an anytime search walks up from below before, where no root has a proven upper
+bound yet, it tests the ``ceiling`` once (an incumbent); then it walks on from below."""
 
 
 class Game(Interval):
@@ -69,22 +69,25 @@ class Game(Interval):
         walks up from the lower bound while its steps are few; a long walk (the regret far
         above L, as where no passage is sure) gallops, then bisects between the proven bounds
         (docs/bench/decisions.md, "Thresholds that gallop"). An anytime search (``stop``,
-        ``test_limit`` or ``gap`` set) starts from the roots' proven upper bound (finite at
-        once with the exploration rule's bounds), walks fewer steps (they raise the lower bound
-        cheaply), then tests the ``ceiling`` where no strategy is proven yet (the first strategy
-        it finds: an incumbent), and may end early with the proven lower bound, ``stopped``
-        saying why (``root_upper`` is then what the remembered moves prove)."""
+        ``test_limit`` or ``gap`` set) only walks up from below: a refuted threshold raises L
+        cheaply, while a test far above the value must prove a whole strategy against loose
+        bounds and rarely ends in time ("An anytime search walks from below"). Its upper bound
+        is the roots' proven one (finite at once with the exploration rule's bounds; where it
+        is not, the ``ceiling`` is tested once after a few steps, for an incumbent). It may end
+        early with the proven lower bound, ``stopped`` saying why (``root_upper`` is then what
+        the remembered moves prove)."""
         anytime = self.stop is not None or self.test_limit is not None or gap is not None
         lo = max(self.lower(v) for v in roots)
         hi = self.root_upper(roots) if anytime else INF  # (the rule's bound: an incumbent)
-        walked, step, walk = 0, 1, ANYTIME_WALK if anytime else WALK
+        walked, step = 0, 1
         while lo < hi:
             if anytime and self._close_enough(roots, lo, min(hi, self.root_upper(roots)), gap):
                 break
-            if walked < walk:
+            if anytime:
+                b = self.ceiling() if walked == ANYTIME_WALK and \
+                    self.root_upper(roots) == INF else lo
+            elif walked < WALK:
                 b = lo
-            elif anytime and hi == INF and self.root_upper(roots) == INF:
-                b = self.ceiling()
             elif hi == INF:
                 b, step = lo + step, 2 * step
             else:
