@@ -168,3 +168,20 @@ def test_compare_under_a_time_limit_leaves_out_a_row_that_cannot_stop_early():
     assert seconds == 3.0 and "time limit of 3 s" in why
     assert _budget(args, "paper", True, [])[0] == paper_budget([])
     assert _budget(Namespace(time_limit=None, methods=[]), "worst-case", True, [])[0] is None
+
+
+def test_a_limit_that_comes_during_the_tie_break_leaves_ties_unbroken():
+    """The value proven within the test budget, the tie-break after it stopped by the same
+    budget: the search's own strategy, of least regret, with the ties unbroken saying why."""
+    spec = as_spec(to_world(delaunay(5, seed=3)))
+    engine = make_engine(spec, "search")
+    least = make_engine(spec, "explicit").solve("exact", "none").regret
+    stopped = 0
+    for tests in range(10, 200, 10):
+        solution = engine.solve("exact", "best-case", Limits(tests=tests))
+        c = solution.certificate
+        assert c.lower <= least <= solution.regret <= c.upper
+        if solution.stats.get("ties_unbroken") == "the tie-break was stopped at the test budget":
+            stopped += 1
+            assert c.optimal and solution.regret == least and solution.tie_break == "none"
+    assert stopped > 0

@@ -207,3 +207,41 @@ def test_every_play_stands_for_the_runs_in_every_environment(world):
         assert walked == runs
         assert every_play(spec.world, spec.automaton, choose, 0) is None
 
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_the_optimistic_rows_plan_is_the_methods_and_its_seen_regret_a_lower_bound(seed):
+    """The row ``compare --time-limit`` keeps for the optimistic method past the limit runs the
+    plan the method returns: over every environment its mean cost is the solved row's, and the
+    largest regret of its runs is the method's exact regret (a sample's is at most that)."""
+    from symreg.api import Comparison, free_space_row
+    from symreg.worlds.ctp import to_world
+    from symreg.worlds.generate import as_spec, delaunay
+    spec = as_spec(to_world(delaunay(6, seed=seed)))
+    solved, = symreg.api.compare(spec, ["optimistic"], engine="search")
+    row = free_space_row(spec, "search", limit=spec.world.environment_count)
+    assert isinstance(row, Comparison) and row.solution.regret is None
+    assert row.environments == spec.world.environment_count and row.sample_seed is None
+    assert (row.mean_cost, row.failures) == (solved.mean_cost, solved.failures)
+    assert row.regret_seen == solved.solution.regret
+    sampled = free_space_row(spec, "search", limit=20)
+    assert sampled.environments < spec.world.environment_count
+    assert sampled.regret_seen <= solved.solution.regret
+    assert row.to_json()["regret_seen"] == row.regret_seen and row.to_json()["regret"] is None
+
+
+def test_compare_past_the_time_limit_keeps_the_optimistic_row(cli, srg_file):
+    from symreg.worlds.ctp import to_world
+    from symreg.worlds.generate import delaunay
+    world = srg_file(to_srg(to_world(delaunay(7, seed=0))))
+    r = cli("compare", world, "--methods", "exact,optimistic,worst-case", "--time-limit",
+            "0.05", "--quiet")
+    assert r.code == 0, r.err
+    optimistic = next(line for line in r.out.splitlines() if line.startswith("| optimistic"))
+    assert optimistic.split("|")[2].strip().endswith("(seen)")
+    assert ">= R (seen): its regret was not evaluated within the time limit" in r.out
+    assert "worst-case left out" in r.err and "optimistic" not in r.err
+    rows = json.loads(cli("compare", world, "--methods", "optimistic", "--time-limit", "0.05",
+                          "--json", "--quiet").out)
+    assert rows[0]["regret"] is None and rows[0]["regret_seen"] >= 0
+    assert rows[0]["expected_cost"] > 0

@@ -17,7 +17,7 @@ from helpers import MOTIVATING, random_graph
 from symreg.api import make_engine, solve
 from symreg.worlds.ctp import Graph, GraphEdge, graph_text, parse_graph, to_world
 from symreg.errors import SpecError, SymregError
-from symreg.pipeline.expected import expected_cost
+from symreg.pipeline.expected import RUNS, estimate, expected_cost
 from symreg.worlds.generate import as_spec, delaunay, delaunay_points
 from symreg.model import CLOSED
 from symreg.language.parser import load
@@ -394,12 +394,29 @@ def test_a_run_that_stops_counts_its_cost_so_far():
     assert stopped > 0
 
 
-def test_no_expected_cost_past_the_budget_or_without_probabilities(cli, tmp_path):
+def test_past_the_budget_the_expected_cost_is_estimated_within_its_interval():
+    """A walk cut short gives way to the estimate: the mean of seeded runs in worlds drawn with
+    the doors' probabilities, whose 95 % interval holds the exact figure on nearly every graph
+    (it is a 95 % interval: 14 of 16 at least)."""
+    rng = random.Random(5)
+    held, cut_short = 0, 0
+    for _ in range(16):
+        world = to_world(random_graph(rng, rng.randint(4, 6)))
+        spec = as_spec(world)
+        strategy = solve(spec, engine="search").strategy
+        exact = expected_cost(world, spec.automaton, strategy, seconds=math.inf)
+        cut = expected_cost(world, spec.automaton, strategy, seconds=0.0, floor=2)
+        if cut.samples is not None:     # (a strategy of two vertices is walked whole)
+            cut_short += 1
+            assert (cut.samples, cut.seed, cut.reason) == (RUNS[0], 0, None)
+        big = estimate(world, spec.automaton, strategy.choose, 0.0, runs=(2000, 2000))
+        assert big.samples == 2000 and big.ci95 >= 0
+        held += abs(big.value - exact.value) <= big.ci95
+    assert cut_short > 8 and held >= 14
+
+
+def test_no_expected_cost_without_probabilities(cli, tmp_path):
     world = to_world(delaunay(6, 1.0, 0), rescue=150)
-    spec = as_spec(world)
-    solution = solve(spec, engine="search")
-    capped = expected_cost(world, spec.automaton, solution.strategy, seconds=0.0, floor=2)
-    assert capped.value is None and "more than 2 knowledge states" in capped.reason
     # a door without a probability: no figure, and why
     text = to_srg(world).replace(f" closed with probability {world.doors[0].p_closed!r}", "", 1)
     path = tmp_path / "w.srg"

@@ -198,7 +198,8 @@ def test_every_field_of_solve_json_is_documented():
     assert printed - documented == set(), "printed by solve --json, not in docs/usage.md"
     assert set(KNOWN_STATS) - documented == set()
     assert documented - printed - set(KNOWN_STATS) <= {   # printed by worlds not solved here
-        "claim", "stopped", "regret_evaluated", "failure", "expected_cost_reason"}
+        "claim", "stopped", "regret_evaluated", "failure", "expected_cost_reason",
+        "expected_cost_ci95", "expected_cost_samples", "expected_cost_seed"}
 
 
 def test_the_solve_reference_lists_every_option_of_solve():
