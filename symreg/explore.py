@@ -81,15 +81,38 @@ class Explore:
                     heapq.heappush(heap, (d + w, hops + 1, t if first < 0 else first, t, u))
         return None, frontier
 
-    # ----- its bound -----------------------------------------------------------------------
+    # ----- its bounds ----------------------------------------------------------------------
     def bound(self, x: int, q: int, known: int, opened: int) -> float:
-        """An upper bound on what the rule costs from (x, q, K) in any completion of K: the
-        sure path's cost where there is one; else d_F + M * P, with d_F the way to the
-        nearest region seeing an unknown door, M the regions seeing one among the states
-        reachable through passages not known closed, and P the dearest simple path there
-        can be among them (the sum of their |states| - 1 dearest passages). A look leaves its
-        region seeing no unknown door; each later look costs at most P, and so does the way
-        to the end after the last one."""
+        """An upper bound on what the rule costs from (x, q, K) in any completion of K,
+        inductive along its plays (each step's cost plus the bound after it is at most this),
+        so that a table of proven moves may hand over to the rule anywhere: the sure path's
+        cost where there is one; else d_F + M * W, with d_F the way to the nearest region
+        seeing an unknown door, M the regions seeing one among the states reachable through
+        passages not known closed, and W the dearest spanning forest of those passages. A look
+        leaves its region seeing no unknown door; each later way to a look, and the way to the
+        end after the last one, is a shortest path through passages known open, so at most the
+        path in a spanning tree of them."""
+        parts = self._parts(x, q, known, opened)
+        if not isinstance(parts, tuple):
+            return parts
+        d_f, looks, forest = parts
+        return d_f + looks * forest
+
+    def bound_alone(self, x: int, q: int, known: int, opened: int) -> float:
+        """An upper bound on what the rule alone costs from (x, q, K), not inductive (so only
+        for a strategy that is the rule from here on): d_F + (ceil(log2 M) + 2) * W. The looks
+        are a nearest-neighbour walk (Rosenkrantz, Stearns and Lewis 1977): its ways between
+        looks sum to at most (ceil(log2 M) + 1) / 2 times a tour of the looks, which is at most
+        2 W; the way to the end is at most W (docs/design.md, "The exploration rule")."""
+        parts = self._parts(x, q, known, opened)
+        if not isinstance(parts, tuple):
+            return parts
+        d_f, looks, forest = parts
+        return d_f + ((looks - 1).bit_length() + 2) * forest
+
+    def _parts(self, x: int, q: int, known: int, opened: int):
+        """What both bounds need, (d_F, M, W); or the bound itself where the rule's cost is
+        known: 0 where it stops, the sure path's cost where there is one."""
         if q in self.accepting:
             return 0
         goal, frontier = self._nearest(x, q, known, opened)
@@ -99,12 +122,11 @@ class Explore:
         if frontier is None or not any(r in self.accepting for _, r in states):
             return 0            # the rule stops here
         looks = len({y for y, _ in states if self.seen[y] & ~known})
-        dearest = sorted(costs, reverse=True)[:max(len(states) - 1, 0)]
-        return frontier[0] + looks * sum(dearest)
+        return frontier[0], looks, _dearest_forest(costs)
 
     def _possible(self, x: int, q: int, known: int, opened: int):
         """The states reachable through passages not known closed (accepting ones end a
-        way), and the dearer direction of each passage between two of them."""
+        way), and each passage between two of them at its dearer direction."""
         closed = known & ~opened
         states, todo = {(x, q)}, [(x, q)]
         costs: dict[frozenset, int] = {}
@@ -121,4 +143,23 @@ class Explore:
                 if u not in states:
                     states.add(u)
                     todo.append(u)
-        return states, list(costs.values())
+        return states, costs
+
+
+def _dearest_forest(costs: dict[frozenset, int]) -> int:
+    """The weight of a maximum spanning forest of the passages (Kruskal, dearest first): every
+    simple path, and every spanning tree, among them weighs at most this."""
+    parent: dict = {}
+
+    def root(a):
+        while parent.get(a, a) != a:
+            parent[a] = parent.get(parent[a], parent[a])
+            a = parent[a]
+        return a
+    total = 0
+    for pair, w in sorted(costs.items(), key=lambda item: -item[1]):
+        a, b = (root(s) for s in pair)
+        if a != b:
+            parent[a] = b
+            total += w
+    return total

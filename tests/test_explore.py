@@ -2,7 +2,8 @@
 
 In every world of random Canadian Traveller graphs (every edge uncertain, the task owed where
 possible), the rule ends with the task done or at a hopeless knowledge, and at every vertex of
-its play what it still pays is at most its bound there. An anytime answer whose table ends in
+its play what it still pays is at most both its bounds there, the inductive one falling by at
+least each step's cost. An anytime answer whose table ends in
 the rule is a strategy file that a controller runs as the engine's strategy, with a regret
 (every world, brute force) within its certificate.
 """
@@ -45,12 +46,13 @@ def test_the_rule_ends_and_costs_at_most_its_bound_everywhere(spec):
         region = world.start
         q = dfa.step(dfa.initial, world.labels(region))
         k = next(world.reveal_in(world.no_knowledge, region, actual))
-        trail = []      # (bound at the vertex, cost so far)
+        trail = []      # (the two bounds at the vertex, cost so far)
         cost = 0
         while True:
             x = world.region_index[region]
             known, opened = atoms.masks(k)
-            trail.append((rule.bound(x, q, known, opened), cost))
+            trail.append((rule.bound(x, q, known, opened),
+                          rule.bound_alone(x, q, known, opened), cost))
             t = rule.choose(x, q, known, opened)
             if t < 0:
                 break
@@ -62,7 +64,10 @@ def test_the_rule_ends_and_costs_at_most_its_bound_everywhere(spec):
             k = next(world.reveal_in(k, region, actual))
             assert len(trail) <= len(world.edges) * (len(world.facts) + 2), "the rule loops"
         assert q in dfa.accepting or hopeless(world, dfa, k)
-        assert all(cost - spent <= bound for bound, spent in trail), (actual, trail, cost)
+        assert all(cost - spent <= min(bound, alone) for bound, alone, spent in trail), \
+            (actual, trail, cost)
+        assert all(b0 >= s1 - s0 + b1 for (b0, _, s0), (b1, _, s1) in zip(trail, trail[1:])), \
+            ("the bound is not inductive", actual, trail)
 
 
 @pytest.mark.parametrize("spec", list(graphs(8, 5, 6)), ids=lambda s: s.world.name)
@@ -101,9 +106,12 @@ def test_with_no_test_at_all_the_answer_is_the_rule_and_its_bound():
     arena = engine.engine.arena
     c = solution.certificate
     assert solution.strategy is not None and solution.strategy.rule is not None
-    assert c.upper == max(arena.rule.bound(*divmod(s, arena.graph.nq), known, opened)
-                          for s, known, opened in arena.roots() if not
-                          arena.best.hopeless(known & ~opened))
+    roots = [(*divmod(s, arena.graph.nq), known, opened) for s, known, opened in arena.roots()
+             if not arena.best.hopeless(known & ~opened)]
+    inductive = max(arena.rule.bound(*root) for root in roots)
+    alone = max(arena.rule.bound_alone(*root) for root in roots)
+    assert c.upper == min(inductive, alone) and alone < inductive   # (the rule from the start)
+    assert solution.strategy.table == {}
     assert not c.optimal and c.lower <= c.upper
 
 

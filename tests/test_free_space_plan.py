@@ -24,11 +24,12 @@ def rooms40():
 def test_a_free_space_plan_too_large_to_value_one_by_one_gives_up_early(rooms40, monkeypatch):
     """Each new knowledge costs the search a whole plan; past a small budget of them it hands
     the plan to the symbolic engine, and its seconds count the try."""
+    import symreg.engines.explicit.methods as methods
     import symreg.engines.search as search
     from symreg.engines.symbolic import SymbolicEngine
     plans = []
-    real = search.optimistic_plan
-    monkeypatch.setattr(search, "optimistic_plan",
+    real = methods.optimistic_plan
+    monkeypatch.setattr(methods, "optimistic_plan",
                         lambda world, dfa, k: plans.append(k) or real(world, dfa, k))
     engine = make_engine(rooms40, "search")
     solution = engine.solve("optimistic")
@@ -42,17 +43,16 @@ def test_a_free_space_plan_too_large_to_value_one_by_one_gives_up_early(rooms40,
 
 
 
-def test_the_free_space_plan_is_one_per_set_of_doors_known_closed():
+def test_the_free_space_plan_is_one_per_set_of_doors_known_closed(monkeypatch):
     """In a door world T_opt(K) depends only on the doors K knows closed."""
+    import symreg.engines.explicit.methods as methods
     import symreg.engines.search as search
     spec = load(FIREFIGHTING)
     plans = []
-    real = search.optimistic_plan
-    search.optimistic_plan = lambda world, dfa, k: plans.append(k) or real(world, dfa, k)
-    try:
-        solution = search.SearchEngine(spec).solve("optimistic")
-    finally:
-        search.optimistic_plan = real
+    real = methods.optimistic_plan
+    monkeypatch.setattr(methods, "optimistic_plan",
+                        lambda world, dfa, k: plans.append(k) or real(world, dfa, k))
+    solution = search.SearchEngine(spec).solve("optimistic")
     assert solution.engine == "search" and plans
     assert all(OPEN not in k for k in plans) and len(set(plans)) == len(plans)
 

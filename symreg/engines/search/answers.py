@@ -37,15 +37,18 @@ class Answers:
         """The answer of a search stopped before its bounds met: the strategy its proofs make
         (``Game.choose``: its regret is at most the roots' proven bound), valued exactly where
         there is time, and what is proven of it (``Certificate``)."""
-        game, lower = searched.game, searched.value
+        game, lower, upper = searched.game, searched.value, searched.upper
         t0 = time.perf_counter()
         chosen, evaluation, plays, way = None, None, None, "bound"
-        if searched.upper < INF:
+        if upper < INF:
             if game.explore is None:
                 chosen = Chosen(game.choose, game.move)
             else:       # a table near the start, the rule after it: a file can hold it
                 table = game.table(self.roots)
                 chosen = Chosen(lambda key: game.choose(key, table), table)
+                alone = self._rule_alone(game.explore)
+                if alone < upper:   # the rule from the start is the better incumbent
+                    upper, chosen = alone, Chosen(lambda key: game.choose(key, {}), {})
             deadline = self._end(limits, start, EVALUATION_SHARE)
             with self.progress.phase("exact evaluation"):
                 plays = visit(self.arena, chosen.choose, self.roots,
@@ -53,7 +56,7 @@ class Answers:
                 if isinstance(plays, Plays):
                     evaluation = plays.evaluation(deadline)
             if evaluation is None:
-                evaluation, plays = Evaluation(True, int(searched.upper), None, None, None), None
+                evaluation, plays = Evaluation(True, int(upper), None, None, None), None
             else:
                 way = "search"
         t1 = time.perf_counter()
@@ -64,8 +67,8 @@ class Answers:
                             winnable=True, tie_break="none", seconds=sum(phases.values()),
                             reason="no strategy was proven within the limits", stats=stats,
                             certificate=Certificate(int(lower), None, game.stopped))
-        if not lower <= evaluation.regret <= searched.upper:
-            raise AssertionError(f"the stopped search's bounds [{lower}, {searched.upper}] "
+        if not lower <= evaluation.regret <= upper:
+            raise AssertionError(f"the stopped search's bounds [{lower}, {upper}] "
                                  f"but its strategy's regret {evaluation.regret}")
         certificate = Certificate(int(lower), evaluation.regret, game.stopped, way != "bound")
         return Solution(world=self.world.name, method="exact", engine=self.name, winnable=True,
@@ -74,6 +77,15 @@ class Answers:
                                                 game.explore),
                         expected=self._expected(plays), seconds=sum(phases.values()),
                         stats=stats, certificate=certificate)
+
+    def _rule_alone(self, rule) -> float:
+        """The regret the exploration rule alone has at most from the roots (``bound_alone``:
+        tighter than the inductive bound the search proves against, but only for the rule
+        from the start to the end); 0 at a hopeless root, where it stops."""
+        nq, hopeless = self.arena.graph.nq, self.arena.best.hopeless
+        return max(0 if hopeless(known & ~opened) else
+                   rule.bound_alone(*divmod(s, nq), known, opened)
+                   for s, known, opened in self.roots)
 
     def _expected(self, plays: Optional[Plays]) -> Optional[ExpectedCost]:
         """The expected cost on the vertices the evaluation found, where the world has one and
