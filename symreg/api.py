@@ -11,7 +11,7 @@ import time
 from dataclasses import dataclass, replace
 from typing import Iterable, Iterator, NamedTuple, Optional
 
-from symreg.engines.base import EngineOptions, Limits
+from symreg.engines.base import Delegated, EngineOptions, Limits
 from symreg.engines.explicit.methods import free_space
 from symreg.pipeline import expected
 from symreg.pipeline.checks import check_tie_break
@@ -217,9 +217,18 @@ def compare_rows(spec: Spec, methods: Optional[Iterable[str]] = None, engine="au
     check_tie_break("exact", tie_break)   # a bad value is an error before any work
     eng = _engine(spec, engine, backend)
     for method in comparable(spec) if methods is None else methods:
-        solution = solve(spec, method, eng,
-                         tie_break=tie_break if method in TIED_METHODS else None,
-                         time_limit=time_limit, gap=gap)
+        start = time.perf_counter()
+        try:
+            if method == "optimistic" and time_limit is not None:   # never to the BDDs
+                solution = eng.solve(method, hand_back=False)
+            else:
+                solution = solve(spec, method, eng,
+                                 tie_break=tie_break if method in TIED_METHODS else None,
+                                 time_limit=time_limit, gap=gap)
+        except Delegated:
+            yield free_space_row(spec, eng, seconds=time.perf_counter() - start, limit=limit,
+                                 seed=seed, budget=time_limit)
+            continue
         if solution.strategy is None:
             yield Comparison(method, solution, None, 0, spec.world.environment_count, [],
                              None, solution.seconds)
@@ -228,25 +237,31 @@ def compare_rows(spec: Spec, methods: Optional[Iterable[str]] = None, engine="au
 
 
 def free_space_row(spec: Spec, engine="auto", backend: str = "cudd", seconds: float = 0.0,
-                   limit: int = 1000, seed: int = 0) -> Comparison:
-    """The optimistic method's row where its exact evaluation did not finish (``compare
-    --time-limit``): its plan needs no solve, a robot computes it online at any size
-    (``free_space``), so the row has its mean and expected cost over samples, and, for its
-    regret, the largest its sampled runs showed (a lower bound)."""
+                   limit: int = 1000, seed: int = 0,
+                   budget: Optional[float] = None) -> Comparison:
+    """The optimistic method's row where its exact evaluation did not finish within a time
+    limit (or would need the BDDs, which no limit stops): its plan needs no solve, a robot
+    computes it online at any size (``free_space``), so the row has its mean and expected
+    cost over samples, and, for its regret, the largest its sampled runs showed (a lower
+    bound). ``seconds``: what the try took; its samples take a share of ``budget`` (the
+    time limit it had), as a solved row's take of its seconds."""
     eng = _engine(spec, engine, backend)
     solution = Solution(world=spec.world.name, method="optimistic", engine=eng.name,
                         winnable=eng.winnable, seconds=seconds,
                         reason="its regret was not evaluated within the time limit")
-    return _row(spec, eng, solution, free_space(spec.world, spec.automaton), limit, seed)
+    return _row(spec, eng, solution, free_space(spec.world, spec.automaton), limit, seed,
+                seconds if budget is None else budget)
 
 
-def _row(spec: Spec, eng: Solver, solution: Solution, choose, limit: int,
-         seed: int) -> Comparison:
+def _row(spec: Spec, eng: Solver, solution: Solution, choose, limit: int, seed: int,
+         budget: Optional[float] = None) -> Comparison:
     """A row: the solution with its strategy's mean cost and failures (``_costs``), its runs
     in the named environments, and its expected cost estimated where the walk was too large;
-    the largest regret of its runs where its regret was not evaluated."""
+    the largest regret of its runs where its regret was not evaluated. Its samples take a
+    share of ``budget``, by default the solve's seconds."""
     start = time.perf_counter()
-    costs = _costs(spec, choose, limit, seed, solution.seconds,
+    budget = solution.seconds if budget is None else budget
+    costs = _costs(spec, choose, limit, seed, budget,
                    eng if solution.evaluation is None else None)
     world, dfa = spec.world, spec.automaton
     named = [eng.run(solution.strategy, e.values, e.name) if solution.strategy else
@@ -255,7 +270,7 @@ def _row(spec: Spec, eng: Solver, solution: Solution, choose, limit: int,
     if (solution.expected is None or solution.expected.value is None) and \
             expected.applies(world) and not expected.unknown_chance(world):
         solution = replace(solution, expected=expected.estimate(
-            world, dfa, choose, SAMPLE_SHARE * solution.seconds, seed))
+            world, dfa, choose, SAMPLE_SHARE * budget, seed))
     runs = time.perf_counter() - start
     return Comparison(solution.method, solution, costs.mean, costs.failures,
                       costs.environments, [r.environment for r in named if not r.finished],

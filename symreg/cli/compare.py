@@ -45,7 +45,8 @@ def compare_command(args) -> int:
                     args.methods.remove(method)
                     left_out.append(f"{method} left out: {why}")
                     continue
-                row = free_space_row(spec, engine, seconds=budget)   # its plan needs no solve
+                row = free_space_row(spec, engine, seconds=budget,   # its plan needs no solve
+                                     budget=budget)
             rows.append(row)
             deadline.report(row.to_json())
     except ResourceLimit as limit:  # keep the rows that finished, not the frames (BDDs)

@@ -65,11 +65,13 @@ class Solver:
                             symbolic=lambda: self.built("symbolic"))
 
     def solve(self, method: str = "exact", tie_break: Optional[str] = None,
-              limits: Optional[Limits] = None) -> Solution:
+              limits: Optional[Limits] = None, hand_back: bool = True) -> Solution:
         """The method's strategy, evaluated exactly, certified under the tie-break, with its
         expected cost where the world gives one. With ``limits`` (the exact method), an engine
         that can stop early may return the best strategy it proved, and every solution says
-        what is proven (``Certificate``)."""
+        what is proven (``Certificate``). Without ``hand_back`` a world the search hands back
+        raises ``Delegated`` instead of going to the symbolic engine, whose BDD operations no
+        time limit can stop (``compare --time-limit``)."""
         method = check_method(method, self.spec.world)
         tie_break = check_tie_break(method, tie_break)
         limits = check_limits(limits)
@@ -80,6 +82,8 @@ class Solver:
         try:
             solution = engine.solve(method, tie_break, limits)
         except Delegated as delegated:
+            if not hand_back:
+                raise
             engine = self.built("symbolic")
             solution = _handed_back(engine.solve(method, tie_break), delegated)
         if chosen.reason:
