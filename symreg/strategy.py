@@ -128,12 +128,16 @@ def dumps(solution, engine) -> str:
     enc = solution.strategy.encoding or Encoding(world, dfa, Backend())
     moves = solution.strategy.relation(enc)
     order = list(enc.layout.order)
-    arena = SymbolicArena(enc)
-    reachable = arena.reachable(enc.initial, moves)
+    if solution.strategy.rule is not None:     # (only where possible) its table's vertices
+        reachable, impossible = solution.strategy.visited(enc)
+    else:
+        arena = SymbolicArena(enc)
+        reachable = arena.reachable(enc.initial, moves)
+        impossible = arena.stopping & reachable if world.where_possible else None
     enc.bdd.restore_order(order)
     roots = {"moves": moves & reachable, "stop": enc.accepting, "reachable": reachable}
     if world.where_possible:
-        roots["impossible"] = arena.stopping & reachable
+        roots["impossible"] = impossible
     nodes, roots = to_nodes(enc.bdd, roots, order)
     doc = {
         "format": FORMAT, "version": VERSION,

@@ -22,6 +22,7 @@ from symreg.engines.search.arena import build
 from symreg.errors import StrategyFileError
 from symreg.reason import hopeless
 from symreg.strategy import Controller, content_digest, execute, read, save
+from symreg.language.printer import to_srg
 from symreg.worlds.ctp import to_world
 from symreg.worlds.generate import as_spec, delaunay
 from helpers import random_graph
@@ -113,6 +114,32 @@ def test_with_no_test_at_all_the_answer_is_the_rule_and_its_bound():
     assert c.upper == min(inductive, alone) and alone < inductive   # (the rule from the start)
     assert solution.strategy.table == {}
     assert not c.optimal and c.lower <= c.upper
+
+
+def test_a_file_ending_in_the_rule_is_written_at_any_size(cli, monkeypatch, tmp_path):
+    """Past what a table holds the file is written from the search's arena (no symbolic one,
+    whose hopeless set is far too large there), the controller runs it as the engine's
+    strategy, and simulating its witness within a time limit stops there, saying so."""
+    import symreg.strategy
+    world = to_world(delaunay(20, seed=0))
+    spec = as_spec(world)
+    engine = make_engine(spec, "search")
+    solution = engine.solve("exact", None, Limits(tests=50, seconds=5))
+    assert solution.strategy.rule is not None
+    monkeypatch.setattr(symreg.strategy, "SymbolicArena",
+                        lambda enc: pytest.fail("the symbolic arena was built"))
+    path = tmp_path / "s.json"
+    save(solution, engine, path)
+    rng = random.Random(0)
+    for _ in range(20):
+        actual = tuple(rng.randrange(2) for _ in world.facts)
+        trail, done, cost = execute(Controller(read(path)), world, actual)
+        run = engine.run(solution.strategy, actual)
+        assert (trail, cost) == (list(run.path), run.cost) and done == run.reached
+    spec_path = tmp_path / "w.srg"
+    spec_path.write_text(to_srg(world))
+    r = cli("simulate", spec_path, "--strategy", path, "--env", "witness", "--time-limit", "1")
+    assert r.code == 2 and "not all valued within the time limit of 1 s" in r.err
 
 
 def test_a_damaged_rule_is_refused(tmp_path):

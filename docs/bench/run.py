@@ -8,6 +8,7 @@ page's generated block from the CSVs in docs/bench/current/.
                                                 # another tree's symreg, for the column beside
     python docs/bench/run.py --only ctp-anytime # the anytime rows (--time-limit 60): their own
                                                 # table
+    python docs/bench/run.py --baseline         # the optimistic traveller on those worlds
 
 Each CSV's commit, machine and date go to docs/bench/current/meta.json, so a table built from
 runs of several days says which row was measured where. Run it from the repository's root in an
@@ -25,6 +26,7 @@ import os
 import platform
 import subprocess
 import sys
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from statistics import median
@@ -104,6 +106,15 @@ ROWS = (
     row("maps-anytime", "--family movingai --paired --sizes room-64-64-16 room-64-64-8 "
                         "--doors 31 82 --where-possible " + ANYTIME, scales=(1,)),
 )
+BASELINE = CURRENT / "x1-anytime-optimistic.json"
+BASELINE_LIMIT = 20
+"""The seconds ``compare --time-limit`` gives the optimistic traveller beside each anytime
+world (``--baseline``)."""
+BASELINE_WORLDS = tuple(("delaunay", n, 100, seed, False) for n in (12, 20, 50, 100)
+                        for seed in range(5)) + (("movingai", "room-64-64-16", 31, 0, True),
+                                                  ("movingai", "room-64-64-8", 82, 0, True))
+"""The worlds of the rows ``ctp-anytime`` and ``maps-anytime``: family, size, doors, seed,
+where possible."""
 BEFORE = "d17ddd5"
 """The commit of the column beside (``--before``): the last before the pipeline and the anytime
 answers."""
@@ -149,6 +160,30 @@ def run(rows: list[Row], scales: tuple[int, ...], python: str | None = None) -> 
             subprocess.run(command, cwd=ROOT if python is None else CURRENT, check=True)
             meta[out.name] = where
             write_atomic(META, json.dumps(meta, indent=1, sort_keys=True) + "\n")
+
+
+def baseline() -> None:
+    """The optimistic traveller (the Canadian Traveller literature's baseline) on each anytime
+    world, as ``symreg compare W --methods optimistic --time-limit 20 --json`` gives it: its
+    plan runs online at any size, so the row has its mean and expected cost over samples and
+    the largest regret of its runs (docs/usage.md, compare)."""
+    from symreg.language.printer import to_srg
+    from symreg.worlds.generate import generate
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for family, size, doors, seed, where_possible in BASELINE_WORLDS:
+            path = Path(tmp) / "world.srg"
+            path.write_text(to_srg(generate(family, size, doors, seed)), encoding="utf-8")
+            command = [sys.executable, "-m", "symreg", "compare", str(path), "--methods",
+                       "optimistic", "--time-limit", str(BASELINE_LIMIT), "--json", "--quiet",
+                       *(["--where-possible"] if where_possible else [])]
+            print("$ symreg", *command[3:], f"({family} {size} / {doors}, seed {seed})",
+                  file=sys.stderr, flush=True)
+            row, = json.loads(subprocess.run(command, cwd=ROOT, capture_output=True, text=True,
+                                             check=True).stdout)
+            rows.append({"family": family, "size": size, "doors": doors, "seed": seed,
+                         "where_possible": where_possible, **row})
+    write_atomic(BASELINE, json.dumps(rows, indent=1) + "\n")
 
 
 # ----- tables ------------------------------------------------------------------------------------
@@ -265,8 +300,13 @@ def anytime_table(runs: list[dict], stamps: list[str]) -> list[str]:
         measured.setdefault(key, set()).add(r["_where"])
         if r["_where"] not in stamps:
             stamps.append(r["_where"])
+    optimistic: dict[tuple, list] = {}
+    for r in json.loads(BASELINE.read_text()) if BASELINE.exists() else []:
+        key = (r["family"], r["size"], r["doors"], r["where_possible"])
+        optimistic.setdefault(key, []).append(r)
     lines = ["| world | seeds | regret <= U, least >= L, per seed (60 s) | median gap | "
-             "expected cost (median) | measured |", "|---|---|---|---:|---|---|"]
+             "expected cost (median) | optimistic traveller: expected cost (median), regret "
+             "seen (largest) | measured |", "|---|---|---|---:|---|---|---|"]
     for key, cells in by.items():
         exact = sorted(cells.get("exact", []), key=lambda r: r["seed"])
         per_seed = " · ".join(
@@ -275,11 +315,16 @@ def anytime_table(runs: list[dict], stamps: list[str]) -> list[str]:
                               else r["status"]) for r in exact)
         gaps = [r["gap"] for r in exact if r["status"] == "ok" and r.get("gap") is not None]
         cost = _median([r.get("expected_cost") for r in exact])
+        traveller = optimistic.get(key, [])
+        its_cost = _median([r.get("expected_cost") for r in traveller])
+        seen = max((r["regret_seen"] for r in traveller if r.get("regret_seen") is not None),
+                   default=None)
         notes = ", ".join(str(stamps.index(w) + 1) for w in sorted(measured[key]))
         name = world_name(*key[:3]) + (", where possible" if key[3] else "")
         lines.append(f"| {name} | {spans([r['seed'] for r in exact])} | {per_seed or '-'} | "
                      f"{f'{100 * median(gaps):.1f} %' if gaps else '-'} | "
-                     f"{'-' if cost is None else f'{cost:.1f}'} | {notes} |")
+                     f"{'-' if cost is None else f'{cost:.1f}'} | "
+                     f"{'-' if its_cost is None else f'{its_cost:.1f}, >= {seen}'} | {notes} |")
     return lines
 
 
@@ -305,11 +350,16 @@ def main(argv: list[str]) -> int:
                         choices=SCALES, help="cost scales to run (default both)")
     parser.add_argument("--tables", action="store_true",
                         help="run nothing: rewrite the tables from the CSVs")
+    parser.add_argument("--baseline", action="store_true",
+                        help="run the optimistic traveller on the anytime worlds "
+                             f"(compare --time-limit {BASELINE_LIMIT}) for their table")
     parser.add_argument("--before", metavar="PYTHON",
                         help=f"run the rows with this interpreter's symreg (a tree at {BEFORE}) "
                              "for the column beside")
     args = parser.parse_args(argv)
-    if not args.tables:
+    if args.baseline:
+        baseline()
+    elif not args.tables:
         run([r for r in ROWS if not args.only or r.name in args.only], tuple(args.scales),
             args.before)
     rewrite_page(json.loads(META.read_text()) if META.exists() else {})

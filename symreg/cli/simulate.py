@@ -20,8 +20,7 @@ def simulate_command(args) -> int:
     spec = load_spec(args.spec, args)
     env = _environment(args, spec)
     if args.strategy:
-        run = simulate_strategy_file(spec, env, args.strategy, engine_for(args, spec),
-                                     args.backend)
+        run = _saved(args, spec, env)
         solution = None
     else:
         solution, run = simulate(spec, env, args.method, engine_for(args, spec),
@@ -39,6 +38,22 @@ def simulate_command(args) -> int:
     else:
         print(format_run(run))
     return EXIT_OK
+
+
+def _saved(args, spec, env):
+    """The run of a strategy file; with ``--time-limit``, its exact evaluation (for the
+    witness) stops there, saying so, rather than running on past it."""
+    if args.time_limit is None:
+        return simulate_strategy_file(spec, env, args.strategy, engine_for(args, spec),
+                                      args.backend)
+    try:
+        with deadline.budget(args.time_limit):
+            return simulate_strategy_file(spec, env, args.strategy, engine_for(args, spec),
+                                          args.backend)
+    except deadline.OverBudget:
+        raise SymregError(f"the strategy's plays were not all valued within the time limit of "
+                          f"{args.time_limit:g} s, and its witness needs that; its file's "
+                          "certificate bounds its regret") from None
 
 
 def _backdrop(path: str):

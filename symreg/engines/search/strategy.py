@@ -32,6 +32,26 @@ class SearchStrategy:
         t = self.choose_key(self.arena.key_of(v))
         return None if t < 0 else self.arena.world.region_names[t]
 
+    def visited(self, enc) -> tuple:
+        """With a rule: (the vertices the table's plays reach, the hopeless ones among them)
+        over (x, q, K), found on the search's arena. A strategy file keeps them beside the
+        table; where a rule is needed the symbolic arena's hopeless set (one fixpoint over
+        every world) is far too large to build (a 20-node graph: minutes)."""
+        a, bdd = self.arena, enc.bdd
+        nq = a.graph.nq
+        keys = set(a.roots())
+        for key, t in self.table.items():
+            keys.add(key)
+            keys.update(a.after(key, t))
+        reachable = impossible = bdd.false
+        for s, known, opened in keys:
+            cube = bdd.cube(enc.layout.assignment(s // nq, s % nq,
+                                                  a.atoms.knowledge(known, opened)))
+            reachable |= cube
+            if a.best.hopeless(known & ~opened):
+                impossible |= cube
+        return reachable, impossible
+
     def relation(self, enc):
         """S(x, q, K, x') on the vertices it visits; with a rule, on its table's."""
         a = self.arena
