@@ -288,10 +288,10 @@ class Costs(NamedTuple):
 def _costs(spec: Spec, choose, limit: int, seed: int, solve_seconds: float,
            regrets: Optional[Solver] = None) -> Costs:
     """The mean cost where the task is done or stopped as it must, the failures, and the
-    largest regret of a run where ``regrets`` gives each run's best response: over every play where they are few (``play.every_play``), else
-    over every environment where there are at most ``limit``, else over a seeded sample of
-    at most ``limit``, cut at ``SAMPLE_SHARE`` of the solve's seconds (after ``MIN_SAMPLE``
-    runs)."""
+    largest regret of a run where ``regrets`` gives each run's best response: over every
+    play where they are few (``play.every_play``; not for regrets), else over every
+    environment where there are at most ``limit``, else over a seeded sample of at most
+    ``limit``, cut at ``SAMPLE_SHARE`` of the solve's seconds (after ``MIN_SAMPLE`` runs)."""
     world, dfa = spec.world, spec.automaton
     plays = every_play(world, dfa, choose, PLAYS) if regrets is None else None
     if plays is not None:
@@ -309,7 +309,7 @@ def _costs(spec: Spec, choose, limit: int, seed: int, solve_seconds: float,
         runs.append(play_in(world, dfa, choose, w, "", None if regrets is None
                             else regrets.best_response_cost(w)))
         if regrets is not None and runs[-1].finished:
-            seen = max(runs[-1].regret, -1 if seen is None else seen)
+            seen = runs[-1].regret if seen is None else max(seen, runs[-1].regret)
     costs = [r.cost for r in runs if r.finished]
     return Costs(_mean(sum(costs), len(costs)), sum(not r.finished for r in runs), len(runs),
                  sample_seed, seen)

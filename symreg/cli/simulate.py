@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import re
 import sys
+from contextlib import nullcontext
 
 from symreg.runtime import deadline
 from symreg.errors import SymregError
@@ -43,11 +44,8 @@ def simulate_command(args) -> int:
 def _saved(args, spec, env):
     """The run of a strategy file; with ``--time-limit``, its exact evaluation (for the
     witness) stops there, saying so, rather than running on past it."""
-    if args.time_limit is None:
-        return simulate_strategy_file(spec, env, args.strategy, engine_for(args, spec),
-                                      args.backend)
     try:
-        with deadline.budget(args.time_limit):
+        with nullcontext() if args.time_limit is None else deadline.budget(args.time_limit):
             return simulate_strategy_file(spec, env, args.strategy, engine_for(args, spec),
                                           args.backend)
     except deadline.OverBudget:

@@ -30,8 +30,8 @@ RUNS = 30, 1000
 """The estimate's runs: at least the first, then until its seconds are over, at most the
 second."""
 Z95 = 1.96
-"""The normal quantile of a 95 % interval: a mean of at least a hundred runs of costs within
-a bounded range is close enough to normal."""
+"""The normal quantile of a 95 % interval: a mean of at least 30 runs of costs within a
+bounded range is close enough to normal for this."""
 
 
 def applies(world: World) -> bool:
