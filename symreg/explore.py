@@ -12,9 +12,10 @@ and every door is seen from the passages it gates), a robot can always go on by 
   door seen from the passages it gates, no region is left to look from.
 
 It is positional (a function of x, q and K), so a strategy file names it and a controller runs
-it, and its cost from any vertex is at most ``bound`` (docs/design.md, "The exploration rule"),
-a bound inductive along its plays: the search may take it as the upper bound of a vertex with
-no sure path, and a table of proven moves near the start may leave the rest to the rule.
+it. Its cost from any vertex is at most ``bound`` (docs/design.md, "The exploration rule"), a
+bound inductive along its plays: the search may take it as the upper bound of a vertex with no
+sure path, and a table of proven moves near the start may leave the rest to the rule. The rule
+played from the start to the end has the tighter ``bound_alone``.
 Knowledge is the search's two bitmasks: bit i for door i (``known``, ``opened``).
 """
 
@@ -92,11 +93,7 @@ class Explore:
         leaves its region seeing no unknown door; each later way to a look, and the way to the
         end after the last one, is a shortest path through passages known open, so at most the
         path in a spanning tree of them."""
-        parts = self._parts(x, q, known, opened)
-        if not isinstance(parts, tuple):
-            return parts
-        d_f, looks, forest = parts
-        return d_f + looks * forest
+        return self._bound(x, q, known, opened, lambda looks: looks)
 
     def bound_alone(self, x: int, q: int, known: int, opened: int) -> float:
         """An upper bound on what the rule alone costs from (x, q, K), not inductive (so only
@@ -104,15 +101,11 @@ class Explore:
         are a nearest-neighbour walk (Rosenkrantz, Stearns and Lewis 1977): its ways between
         looks sum to at most (ceil(log2 M) + 1) / 2 times a tour of the looks, which is at most
         2 W; the way to the end is at most W (docs/design.md, "The exploration rule")."""
-        parts = self._parts(x, q, known, opened)
-        if not isinstance(parts, tuple):
-            return parts
-        d_f, looks, forest = parts
-        return d_f + ((looks - 1).bit_length() + 2) * forest
+        return self._bound(x, q, known, opened, lambda looks: (looks - 1).bit_length() + 2)
 
-    def _parts(self, x: int, q: int, known: int, opened: int):
-        """What both bounds need, (d_F, M, W); or the bound itself where the rule's cost is
-        known: 0 where it stops, the sure path's cost where there is one."""
+    def _bound(self, x: int, q: int, known: int, opened: int, forests) -> float:
+        """0 where the rule stops, the sure path's cost where there is one, else d_F plus
+        ``forests(M)`` times W."""
         if q in self.accepting:
             return 0
         goal, frontier = self._nearest(x, q, known, opened)
@@ -122,7 +115,7 @@ class Explore:
         if frontier is None or not any(r in self.accepting for _, r in states):
             return 0            # the rule stops here
         looks = len({y for y, _ in states if self.seen[y] & ~known})
-        return frontier[0], looks, _dearest_forest(costs)
+        return frontier[0] + forests(looks) * _dearest_forest(costs)
 
     def _possible(self, x: int, q: int, known: int, opened: int):
         """The states reachable through passages not known closed (accepting ones end a
@@ -148,7 +141,10 @@ class Explore:
 
 def _dearest_forest(costs: dict[frozenset, int]) -> int:
     """The weight of a maximum spanning forest of the passages (Kruskal, dearest first): every
-    simple path, and every spanning tree, among them weighs at most this."""
+    simple path, and every spanning tree, among them weighs at most this. (scipy's
+    ``minimum_spanning_tree`` on negated weights gives the same, measured at the root of
+    ``generate delaunay`` graphs: 290 us against 37 us at 12 nodes, 470 against 453 at 100;
+    building its matrix is most of it, and the search asks this at every vertex.)"""
     parent: dict = {}
 
     def root(a):
