@@ -98,6 +98,10 @@ ROWS = (
                           "--engines symbolic search auto --timeout 120"),
     row("ctp", "--family delaunay --sizes 7 8 9 10 --doors 100 --seeds 0 1 2 3 4 "
                "--engines auto --timeout 120", scales=(1,)),
+    row("ctp12", "--family delaunay --sizes 12 --doors 100 --seeds 0 1 2 3 4 "
+                 "--engines auto --timeout 120", scales=(1,)),
+    row("city8-seeds", "--family city --sizes 8 --doors 49 --seeds 0 4 --engines auto "
+                       "--timeout 120", scales=(1,)),
     row("maps-where-possible", "--family movingai --paired --sizes den101d maze-32-32-2 "
                                "maze-32-32-4 room-64-64-16 room-64-64-8 --doors 8 50 23 31 82 "
                                "--where-possible --engines auto --timeout 120", scales=(1,)),
@@ -146,7 +150,6 @@ def commit() -> str:
 def run(rows: list[Row], scales: tuple[int, ...], python: str | None = None) -> None:
     """Each row at each of its scales in ``scales``; with ``python``, that interpreter's symreg
     (the tree of ``BEFORE``) into the column beside."""
-    meta = json.loads(META.read_text()) if META.exists() else {}
     where = {"commit": BEFORE if python else commit(), "machine": machine(),
              "date": datetime.date.today().isoformat()}
     for r in rows:
@@ -158,6 +161,8 @@ def run(rows: list[Row], scales: tuple[int, ...], python: str | None = None) -> 
             print("$ symreg bench", *command[4:], file=sys.stderr, flush=True)
             # (another tree's symreg: not from this root, which ``-m`` would put first)
             subprocess.run(command, cwd=ROOT if python is None else CURRENT, check=True)
+            # read again: a run of the column beside may have written it meanwhile
+            meta = json.loads(META.read_text()) if META.exists() else {}
             meta[out.name] = where
             write_atomic(META, json.dumps(meta, indent=1, sort_keys=True) + "\n")
 
