@@ -76,7 +76,7 @@ class Certificate:
     proven lower bound"): the returned
     strategy's regret is at most ``upper`` (its exact evaluation where ``evaluated``, else a
     proven bound), and the least regret at least ``lower``; ``stopped``: why the solve ended
-    before they met ("time limit", "gap", "test budget"), None where they meet."""
+    before they met ("time limit", "gap", "test budget", "memory limit"), None where they meet."""
 
     lower: int
     upper: Optional[int]          # None: no strategy was found in time

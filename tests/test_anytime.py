@@ -185,3 +185,29 @@ def test_a_limit_that_comes_during_the_tie_break_leaves_ties_unbroken():
             stopped += 1
             assert c.optimal and solution.regret == least and solution.tie_break == "none"
     assert stopped > 0
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_memory_running_short_stops_the_search_with_its_best_strategy(monkeypatch, seed):
+    """Past its share of --max-memory the search stops as at its time limit (its peak read
+    here as what a probe reports, after a random number of looks): the strategy it proved,
+    certified, never valued vertex by vertex (that would take the memory left), its expected
+    cost estimated."""
+    import symreg.engines.search as search
+    rng = random.Random(seed)
+    spec = as_spec(to_world(delaunay(6, seed=seed)))
+    limit, looks = 2**40, iter(range(rng.randint(0, 12), -1, -1))
+    monkeypatch.setattr(search, "_peak", lambda: 0 if next(looks, 0) else
+                        int((search.MEMORY_SHARE + 0.1) * limit))
+    explicit = make_engine(spec, "explicit")
+    least = explicit.solve("exact", "none").regret
+    solution = make_engine(spec, "search", max_memory=limit).solve("exact", None,
+                                                                   Limits(tests=10**6))
+    c = solution.certificate
+    assert c.lower <= least <= solution.regret <= c.upper
+    if c.stopped == "memory limit":
+        assert not c.evaluated and solution.expected.samples is not None
+        again = evaluate(explicit.engine.arena, explicit.engine.best, solution.strategy.choose)
+        assert least <= again.regret <= c.upper
+    else:       # proven before the probe said so
+        assert c.optimal

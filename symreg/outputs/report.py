@@ -24,8 +24,9 @@ def solution_lines(s: Solution) -> list[str]:
     lines = [f"{head}: {_regret(s)}" if ev.winning else
              f"{head}: the strategy does not guarantee the task: {ev.failure}"]
     if ev.winning and ev.witness is None:   # a proven bound, not an evaluation
-        lines.append("the strategy's regret is proven at most this; its plays were too many to "
-                     "value in the time left")
+        lines.append("the strategy's regret is proven at most this; its plays were " + (
+            "not valued, memory being short" if c is not None and c.stopped == "memory limit"
+            else "too many to value in the time left"))
         if s.expected is not None:
             lines.append(_expected(s.expected))
     elif ev.winning:
@@ -57,8 +58,8 @@ def _regret(s: Solution) -> str:
 
 
 def _stopped(reason: str | None) -> str:
-    return {"time limit": "stopped at the time limit", "gap": "stopped within the gap asked",
-            "test budget": "stopped at the test budget"}.get(reason, f"stopped: {reason}")
+    """(the time limit, the test budget, the memory limit)"""
+    return "stopped within the gap asked" if reason == "gap" else f"stopped at the {reason}"
 
 
 def _expected(e) -> str:

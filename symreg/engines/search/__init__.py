@@ -56,6 +56,10 @@ SEARCH_SHARE = 0.8
 """The share of an anytime solve's seconds the search may take: the rest is for valuing the
 strategy it proved (``_anytime``)."""
 
+MEMORY_SHARE = 0.8
+"""The share of ``max_memory`` an anytime search may hold: past it the search stops as at its
+time limit, and the rest is for its answer (the strategy's table, its expected cost, a file)."""
+
 PLANNER_ALLOWANCE = 2_000
 """Tests the worst-case method's strategy may always cost (its search and its tie-break), where
 a quarter of the exact search's is less (docs/bench/decisions.md, "The worst-case method's
@@ -93,8 +97,7 @@ class SearchEngine(Answers):
         """--max-memory for pure Python: the peak resident size, read every thousand tests."""
         if self.max_memory is None:
             return
-        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-        if peak > self.max_memory:
+        if _peak() > self.max_memory:
             raise ResourceLimit(f"the search reached the memory limit of "
                                 f"{self.max_memory // 2**20} MiB; raise --max-memory or try a "
                                 "smaller world")
@@ -197,9 +200,7 @@ class SearchEngine(Answers):
         gap = None
         if limits is not None:
             gap, game.test_limit, game.explore = limits.gap, limits.tests, self.arena.rule
-            end = self._end(limits, start, SEARCH_SHARE)
-            if end is not None:
-                game.stop = lambda: "time limit" if time.perf_counter() > end else None
+            game.stop = self._stop(limits, start)
         thresholds = []
 
         def narrowed(lo: Optional[float] = None, hi: Optional[float] = None) -> None:
@@ -212,6 +213,24 @@ class SearchEngine(Answers):
             value = game.value(self.roots, progress=narrowed, gap=gap)
         upper = value if limits is None else game.root_upper(self.roots)
         return Searched(game, value, game.tests, len(thresholds) + 1, len(game.lo), upper)
+
+    def _stop(self, limits: Limits, start: float) -> Optional[Callable[[], Optional[str]]]:
+        """Why an anytime search stops now, if it does: ``SEARCH_SHARE`` of its time limit is
+        over, or the process's peak resident size is past ``MEMORY_SHARE`` of ``max_memory``
+        (short of memory, it still has its best strategy and its proven bound; ``_check_memory``
+        would end the solve at the limit itself). None: neither limit is set."""
+        end = self._end(limits, start, SEARCH_SHARE)
+        room = None if self.max_memory is None else MEMORY_SHARE * self.max_memory
+        if end is None and room is None:
+            return None
+
+        def stop() -> Optional[str]:
+            if end is not None and time.perf_counter() > end:
+                return "time limit"
+            if room is not None and _peak() > room:
+                return "memory limit"
+            return None
+        return stop
 
     def _choose(self, searched: Optional[Searched], tie_break: Optional[str]) -> Chosen:
         """The free-space plan (no search), the search's own strategy, or the tie-broken one."""
@@ -355,3 +374,8 @@ class SearchEngine(Answers):
 
     def unwinnable_reason(self) -> str:
         return unwinnable_reason(self.world, self.dfa)
+
+
+def _peak() -> int:
+    """The process's peak resident size in bytes (Linux counts ``ru_maxrss`` in KiB)."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024

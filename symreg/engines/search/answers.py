@@ -50,11 +50,12 @@ class Answers:
                 if alone < upper:   # the rule from the start is the better incumbent
                     upper, chosen = alone, Chosen(lambda key: game.choose(key, {}), {})
             deadline = self._end(limits, start, EVALUATION_SHARE)
-            with self.progress.phase("exact evaluation"):
-                plays = visit(self.arena, chosen.choose, self.roots,
-                              EVALUATION_BUDGET // self.arena.graph.states, deadline)
-                if isinstance(plays, Plays):
-                    evaluation = plays.evaluation(deadline)
+            if game.stopped != "memory limit":  # (else its plays would take what is left)
+                with self.progress.phase("exact evaluation"):
+                    plays = visit(self.arena, chosen.choose, self.roots,
+                                  EVALUATION_BUDGET // self.arena.graph.states, deadline)
+                    if isinstance(plays, Plays):
+                        evaluation = plays.evaluation(deadline)
             if evaluation is None:
                 evaluation, plays = Evaluation(True, int(upper), None, None, None), None
             else:

@@ -26,7 +26,8 @@ from symreg.engines.search.rows import INF
 
 Payoff = Literal["regret", "cost"]
 CHECK_EVERY = 1 << 10   # tests between checkpoints (memory limit, progress)
-STOP_EVERY = 1 << 6     # tests between looks at an anytime search's clock
+STOP_EVERY = 1 << 3     # tests between looks at an anytime search's clock and memory (a
+#                         test's bounds may take a megabyte at 20 CTP nodes; a look, 2 us)
 WALK = 32
 """Thresholds walked up one proven step at a time before the walk gallops and bisects."""
 
