@@ -211,3 +211,28 @@ def test_memory_running_short_stops_the_search_with_its_best_strategy(monkeypatc
         assert least <= again.regret <= c.upper
     else:       # proven before the probe said so
         assert c.optimal
+
+
+def test_a_time_limit_holds_for_a_method_that_cannot_stop_early():
+    """``solve --method optimistic --time-limit S`` stops at S saying why (exit 2), as
+    ``--timeout`` would, where the limit comes first; the exact method keeps its anytime
+    answer, a strategy file simulated is valued within S by itself, bench limits each run."""
+    from argparse import Namespace
+    from symreg.cli import _hard_limit
+    from symreg.cli.bench import bench_command
+    from symreg.cli.simulate import simulate_command
+    from symreg.cli.solve import solve_command
+
+    def limit(**given):
+        args = dict(run=solve_command, method="exact", timeout=None, time_limit=None,
+                    strategy=None)
+        return _hard_limit(Namespace(**{**args, **given}))
+    seconds, message = limit(method="optimistic", time_limit=3.0)
+    assert seconds == 3.0 and message.startswith("the optimistic method had not finished")
+    assert limit(method="worst-case", time_limit=3.0, timeout=10.0)[0] == 3.0
+    assert limit(method="worst-case", time_limit=3.0, timeout=2.0) == (2.0, None)
+    assert limit(time_limit=3.0) == (None, None)
+    assert limit(run=simulate_command, method="paper", time_limit=3.0)[0] == 3.0
+    assert limit(run=simulate_command, method="paper", time_limit=3.0,
+                 strategy="s.json") == (None, None)
+    assert limit(run=bench_command, timeout=300.0, time_limit=3.0) == (None, None)

@@ -15,15 +15,34 @@ from symreg.cli.common import EXIT_ERROR, EXIT_INTERNAL, EXIT_OK, max_memory
 from symreg.cli.paths import check_paths
 from symreg.cli.compare import compare_command, show_comparison
 from symreg.cli.bench import bench_command
+from symreg.cli.simulate import simulate_command
+from symreg.cli.solve import solve_command
 from symreg.cli.arguments import parser
 
 
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
-    seconds = None if args.run is bench_command else getattr(args, "timeout", None)  # (per run)
+    seconds, message = _hard_limit(args)
     if seconds:
-        return deadline.run(lambda: _run(args), seconds, lambda reports: _killed(args, reports))
+        return deadline.run(lambda: _run(args), seconds, lambda reports: _killed(args, reports),
+                            message)
     return _run(args)
+
+
+def _hard_limit(args) -> tuple[float | None, str | None]:
+    """The seconds after which the command stops with nothing, and what it says then (None:
+    the time limit's sentence). ``--timeout``, or ``--time-limit`` where it comes first and the
+    method solved cannot stop early with what is proven (every method but exact): the limit
+    still holds (``compare`` leaves such a row out instead). ``bench`` limits each run."""
+    if args.run is bench_command:
+        return None, None
+    seconds, limit = getattr(args, "timeout", None), getattr(args, "time_limit", None)
+    method = getattr(args, "method", "exact")
+    solves = args.run is solve_command or args.run is simulate_command and not args.strategy
+    if limit is None or method == "exact" or not solves or seconds and seconds <= limit:
+        return seconds, None
+    return limit, (f"the {method} method had not finished at the time limit of {limit:g} s "
+                   "(only the exact method answers early, with what is proven)")
 
 
 def _run(args) -> int:

@@ -35,9 +35,11 @@ def grace(seconds: float) -> float:
 
 
 def run(work: Callable[[], int], seconds: float,
-        on_kill: Callable[[list[dict]], Optional[int]]) -> int:
-    """``work()``'s exit code, run in a child under a limit of ``seconds``; when the child
-    has to be killed, ``on_kill`` gets what it reported and gives the exit code (None: 2)."""
+        on_kill: Callable[[list[dict]], Optional[int]], message: Optional[str] = None) -> int:
+    """``work()``'s exit code, run in a child under a limit of ``seconds``, ``message`` said
+    at the limit (by default ``limit_message``); when the child has to be killed, ``on_kill``
+    gets what it reported and gives the exit code (None: 2)."""
+    message = message or limit_message(seconds)
     global _channel
     start = time.monotonic()
     read_end, write_end = os.pipe()
@@ -53,7 +55,7 @@ def run(work: Callable[[], int], seconds: float,
             sys.stderr = _Relay("err")
         code = 2
         try:
-            with alarm(seconds - (time.monotonic() - start), limit_message(seconds)):
+            with alarm(seconds - (time.monotonic() - start), message):
                 code = work()
         except BaseException:   # a bug, not a limit: shown as Python shows it, exit 3
             sys.excepthook(*sys.exc_info())
@@ -72,7 +74,7 @@ def run(work: Callable[[], int], seconds: float,
     status = os.waitpid(pid, 0)[1]
     if killed:
         code = on_kill(reports)
-        print(limit_message(seconds), file=sys.stderr)
+        print(message, file=sys.stderr)
         return 2 if code is None else code
     return os.waitstatus_to_exitcode(status)
 
