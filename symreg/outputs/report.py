@@ -58,7 +58,8 @@ def _regret(s: Solution) -> str:
 
 
 def _stopped(reason: str | None) -> str:
-    """(the time limit, the test budget, the memory limit)"""
+    """Why an anytime solve stopped: within the gap, or at its time limit, test budget or
+    memory limit."""
     return "stopped within the gap asked" if reason == "gap" else f"stopped at the {reason}"
 
 

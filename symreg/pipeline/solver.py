@@ -167,7 +167,8 @@ def _with_expected_cost(spec: Spec, solution: Solution, limits: Optional[Limits]
     else:
         seconds, floor = expected.SHARE * solution.seconds, expected.FLOOR
     if solution.certificate is not None and solution.certificate.stopped == "memory limit":
-        return replace(solution, expected=expected.estimate(     # (a walk would take what
-            spec.world, spec.automaton, solution.strategy.choose, seconds))  # memory is left)
+        # short of memory: a walk over the strategy's plays would take what is left
+        return replace(solution, expected=expected.estimate(
+            spec.world, spec.automaton, solution.strategy.choose, seconds))
     return replace(solution, expected=expected.expected_cost(
         spec.world, spec.automaton, solution.strategy, seconds, floor))
