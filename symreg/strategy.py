@@ -475,14 +475,19 @@ class Controller:
         region, stage, knowledge = v
         return self.layout.assignment(self.regions.index(region), stage, tuple(knowledge))
 
+    def table_move(self, v: tuple) -> int:
+        """The next region's index at v in the table of moves (-1: it has none there)."""
+        u = self.bdd.let(self._here(v), self.moves)
+        if u == self.bdd.false:
+            return -1
+        return self.layout.decode_next(self.bdd.pick(u, care_vars=list(self.layout.xp)))
+
     def _next(self, v: tuple) -> int:
         """The next region's index at v: the table's move, else the rule's where the file
         has one (-1: none, or the rule stops)."""
-        u = self.bdd.let(self._here(v), self.moves)
-        if u != self.bdd.false:
-            return self.layout.decode_next(self.bdd.pick(u, care_vars=list(self.layout.xp)))
-        if self.rule is None:
-            return -1
+        t = self.table_move(v)
+        if t >= 0 or self.rule is None:
+            return t
         region, stage, knowledge = v
         known = sum(1 << f for f, value in enumerate(knowledge) if value is not None)
         opened = sum(1 << f for f, value in enumerate(knowledge) if value == OPEN)

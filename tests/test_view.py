@@ -273,3 +273,33 @@ def test_marks_keep_their_size_on_the_screen_as_the_map_is_zoomed(browser, tmp_p
     assert abs(after["width"] - before["width"]) < 1 and before["width"] > 4
     assert page.errors == []
     page.close()
+
+
+@pytest.mark.parametrize("nodes,tests", [(7, 40), (7, 0), (12, 0)])
+def test_a_strategy_ending_in_the_rule_plays_as_simulate_at_any_size(browser, tmp_path, nodes,
+                                                                     tests):
+    """An anytime answer: a table near the start and the exploration rule after it (or the
+    rule alone). The page holds the table and plays the rule itself, so it is not bounded by
+    the rule's plays: in sampled worlds it agrees with `simulate --strategy`, and it offers
+    no witness (the file's regret is its certificate's bound)."""
+    from symreg.engines.base import Limits
+    from symreg.worlds.ctp import to_world
+    from symreg.worlds.generate import as_spec, delaunay
+    world = to_world(delaunay(nodes, seed=2))
+    spec = load(spec_file(tmp_path, to_srg(world), f"graph{nodes}"))
+    solution = make_engine(spec, "search").solve("exact", None, Limits(seconds=3, tests=tests))
+    assert solution.strategy.rule is not None
+    strategy = tmp_path / "strategy.json"
+    save(solution, make_engine(spec), strategy)
+    page_path = tmp_path / "page.html"
+    data = write_page(spec, read(strategy), page_path)
+    assert data["witness"] is None and data["rule"] is not None
+    assert any(v[1] == -4 for v in data["tree"]["vertices"])     # view.py: RULE
+    page = Page(browser, page_path)
+    rng = random.Random(nodes + tests)
+    for _ in range(8):
+        values = tuple(rng.choice((0, 1, 1)) for _ in spec.world.facts)
+        page.set_world(spec, values)
+        check(page, spec, strategy, values)
+    assert page.errors == []
+    page.close()

@@ -17,6 +17,7 @@ def view_command(args) -> int:
     if same_file(output, args.strategy) or same_file(output, args.spec):
         raise SymregError(f"refusing to write {output}: it is an input; give -o PAGE.html")
     data = write_page(load_spec(args.spec, args), read_strategy(args.strategy), output)
+    rule = ", the exploration rule after them (played by the page)" if data["rule"] else ""
     print(f"wrote {output}: {len(data['tree']['vertices'])} knowledge states of the "
-          f"{data['method']} strategy on {data['world']}")
+          f"{data['method']} strategy on {data['world']}{rule}")
     return EXIT_OK

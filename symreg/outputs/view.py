@@ -78,7 +78,8 @@ def page_data(spec: Spec, file: StrategyFile, backend: str = "cudd",
         return engine.best_response_cost(values)
 
     named = [{"name": e.name, "values": list(e.values)} for e in world.environments]
-    witness = _witness(world, best, tree, file)
+    # (the rule's plays are not in the tree, and the file's regret is its certificate's bound)
+    witness = None if tree.rule_ends else _witness(world, best, tree, file)
     worlds = [tuple(e["values"]) for e in named] + ([tuple(witness["values"])] if witness else [])
     dijkstra = _two_way(world) or not binding(world, spec.automaton)
     if not dijkstra and world.environment_count <= MAX_TABULATED:
@@ -96,10 +97,18 @@ def page_data(spec: Spec, file: StrategyFile, backend: str = "cudd",
         "revealed_at": [list(world.revealed_at[x]) for x in world.region_names],
         "stages": file.doc["stages"],
         "tree": tree.to_json(),
+        "rule": _rule(file) if tree.rule_ends else None,
         "environments": named, "witness": witness,
         "dijkstra": dijkstra,
         "best": {",".join(map(str, w)): best(w) for w in worlds},
     }
+
+
+def _rule(file: StrategyFile) -> list:
+    """The file's exploration rule as the page plays it (``symreg.explore``): per region, its
+    passages [target, cost, the door's fact index or -1]."""
+    return [[[t, w, gate.bit_length() - 1] for t, w, gate in passages]
+            for passages in file.doc["rule"]["out"]]
 
 
 def _two_way(world: World) -> bool:
@@ -130,6 +139,7 @@ class PlayTree:
         self.why: dict[int, str] = {}       # a vertex where the strategy stops: why
         self.loops: dict[int, str] = {}     # a vertex a play comes back to: what it means
         self.ends: list[tuple[int, tuple, float]] = []  # (vertex, knowledge, cost; inf: a loop)
+        self.rule_ends = 0                  # vertices where the rule takes over
 
     def to_json(self) -> dict:
         return {"roots": self.roots, "vertices": self.vertices,
@@ -141,16 +151,23 @@ def _answer(values) -> str:
     return ",".join(map(str, values))
 
 
-DONE, STUCK, GAVE_UP = -2, -1, -3
+DONE, STUCK, GAVE_UP, RULE = -2, -1, -3, -4
 """How a play ends at a vertex: the task done; no move, or none that is passable (the strategy
 fails there); the file stops there because the task, owed only where possible, is impossible in
-every world that agrees with what the robot knows (``Controller.gives_up``)."""
+every world that agrees with what the robot knows (``Controller.gives_up``). RULE: the file's
+exploration rule decides from there (the table has no move), which the page computes itself;
+such a vertex holds its task stage where the others hold a move's cost. A play the rule leads
+never meets the table again: the table's vertices of one knowledge lie on one path of its
+moves, which ends where the rule took over, so a play meeting one would go round a loop, and
+an anytime answer's plays end (its certificate bounds them)."""
 
 
 def play_tree(world: World, file: StrategyFile, controller: Controller,
               limit: int = MAX_VERTICES) -> PlayTree:
     """Every vertex the strategy visits from the start, in some world (``relation_by_play``
-    does the same walk for a strategy in memory); more than ``limit`` is an error."""
+    does the same walk for a strategy in memory), up to where a file's exploration rule takes
+    over (``RULE``: the page plays the rule itself, at any size); more than ``limit`` is an
+    error."""
     step, accepting = file.doc["stages"]["step"], set(file.doc["stages"]["accepting"])
     index = world.region_index
     tree = PlayTree()
@@ -183,6 +200,10 @@ def play_tree(world: World, file: StrategyFile, controller: Controller,
             record[1] = GAVE_UP
             tree.why[tree.ids[v]] = stop_ending(world, x, k)
             tree.ends.append((tree.ids[v], k, cost))
+            continue
+        if controller.rule is not None and controller.table_move(v) < 0:
+            record[1], record[2] = RULE, q
+            tree.rule_ends += 1
             continue
         target = controller.choose(v)
         edge = next((e for e in world.out_edges[x] if e.target == target
