@@ -99,7 +99,7 @@ class TieBreak:
         self.left -= 1
         if self.left < 0:
             raise OverBudget
-        value, game, pick = self._exact(key), self.game, max if self.worst else min
+        value, game = self._exact(key), self.game
         arena, nq = game.arena, self.graph.nq
         leaps = []
         for w, path, new in (arena.moves(key) if self._planned(key) else arena.leaps(key)):
@@ -115,7 +115,7 @@ class TieBreak:
                 continue        # it could only tie with the leap chosen
             if not all(game.test(u, value - w)[0] <= value - w for u in outs):
                 continue        # does not attain the value (tested only where it could win)
-            score = value if tied else w + pick(self._score(u) for u in outs)
+            score = value if tied else self._leap(w, outs, best, t < first)
             if score < best or (score == best and t < first):
                 best, first, choice, chosen = score, t, path, outs
         if tied and choice is not None:
@@ -125,6 +125,19 @@ class TieBreak:
         if choice is not None:
             self._choose(key, choice)
         return best
+
+    def _leap(self, w: float, outs: list[Key], best: float, wins_tie: bool) -> float:
+        """A leap's score, w + the pick over its outcomes'; for the worst case INF as soon as
+        the outcomes scored so far rule it out (its score would be above ``best``, or equal
+        without winning the tie): the rest need no score, as in alpha-beta."""
+        if not self.worst:
+            return w + min(self._score(u) for u in outs)
+        worst = -INF
+        for u in outs:
+            worst = max(worst, self._score(u))
+            if w + worst > best or w + worst == best and not wins_tie:
+                return INF
+        return w + worst
 
     def _planned(self, key: Key) -> bool:
         """Whether a sure plan exists at key: there the game's bounds near the plan settle
