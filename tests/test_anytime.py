@@ -23,6 +23,7 @@ from symreg.engines.explicit.evaluate import evaluate
 from symreg.errors import SymregError
 from symreg.language.parser import parse
 from symreg.language.printer import to_srg
+from symreg.outputs.report import format_solution
 from symreg.worlds.ctp import to_world
 from symreg.worlds.generate import as_spec, delaunay
 from helpers import random_graph as _random_graph
@@ -207,6 +208,8 @@ def test_memory_running_short_stops_the_search_with_its_best_strategy(monkeypatc
     assert c.lower <= least <= solution.regret <= c.upper
     if c.stopped == "memory limit":
         assert not c.evaluated and solution.expected.samples is not None
+        text = format_solution(solution)
+        assert "stopped at the memory limit" in text and "memory being short" in text
         again = evaluate(explicit.engine.arena, explicit.engine.best, solution.strategy.choose)
         assert least <= again.regret <= c.upper
     else:       # proven before the probe said so
