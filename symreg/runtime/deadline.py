@@ -39,8 +39,8 @@ def run(work: Callable[[], int], seconds: float,
     """``work()``'s exit code, run in a child under a limit of ``seconds``, ``message`` said
     at the limit (by default ``limit_message``); when the child has to be killed, ``on_kill``
     gets what it reported and gives the exit code (None: 2)."""
-    message = message or limit_message(seconds)
     global _channel
+    message = message or limit_message(seconds)
     start = time.monotonic()
     read_end, write_end = os.pipe()
     sys.stdout.flush()
