@@ -7,6 +7,7 @@ import json
 import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -62,6 +63,21 @@ def test_a_bug_in_the_child_shows_its_traceback_and_exits_3(capsys):
     assert deadline.run(broken, 30, lambda _: None) == 3   # an internal error, not "no strategy"
     err = capsys.readouterr().err
     assert err.startswith("Traceback") and "ZeroDivisionError: a bug" in err
+
+
+def test_a_limit_raised_where_python_ignores_it_comes_again():
+    """An alarm that goes off in a garbage collector's callback is printed and dropped by
+    Python ("Exception ignored"): the budget goes off again until its block is left (a compare
+    row once ran past its time limit so), and not after."""
+    with pytest.raises(deadline.OverBudget):
+        with deadline.budget(0.01):
+            try:
+                time.sleep(1)
+            except deadline.OverBudget:
+                pass            # as Python does with an exception raised in a gc callback
+            time.sleep(1)
+    time.sleep(2 * deadline.AGAIN)      # the timer is off once the block is left
+    assert signal.getitimer(signal.ITIMER_REAL)[0] == 0
 
 
 def test_the_alarm_waits_until_an_import_is_over(tmp_path, monkeypatch):

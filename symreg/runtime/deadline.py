@@ -152,15 +152,22 @@ def _importing(frame) -> bool:
     return False
 
 
+AGAIN = 0.05
+"""Seconds after which an alarm goes off again until its block is left: raised where Python
+ignores an exception (a garbage collector's callback, a ``__del__``), it must not be lost."""
+
+
 def _raising(error: Callable[[], BaseException], then: Callable[[], None] = lambda: None):
     """A SIGALRM handler that raises ``error()`` after ``then()``, but never inside an import:
     a module interrupted while it initialises is left half made (a Cython one warns), so it
-    waits until the import is over."""
+    waits until the import is over. It raises again ``AGAIN`` later where the first was
+    ignored (leaving the block turns the timer off)."""
     def expire(_signal, frame):
         if _importing(frame):
             signal.setitimer(signal.ITIMER_REAL, 0.005)
             return
         then()
+        signal.setitimer(signal.ITIMER_REAL, AGAIN)
         raise error()
     return expire
 
