@@ -153,21 +153,25 @@ def _importing(frame) -> bool:
 
 
 AGAIN = 0.05
-"""Seconds after which an alarm goes off again until its block is left: raised where Python
-ignores an exception (a garbage collector's callback, a ``__del__``), it must not be lost."""
+"""Seconds after which a ``budget`` goes off again until its block is left: raised where Python
+ignores an exception (a garbage collector's callback, a ``__del__``), it must not be lost. (An
+``alarm`` is not raised again: the command may catch its ResourceLimit and go on to print what
+it has, and the parent kills a child that does not stop.)"""
 
 
-def _raising(error: Callable[[], BaseException], then: Callable[[], None] = lambda: None):
+def _raising(error: Callable[[], BaseException], then: Callable[[], None] = lambda: None,
+             again: bool = False):
     """A SIGALRM handler that raises ``error()`` after ``then()``, but never inside an import:
     a module interrupted while it initialises is left half made (a Cython one warns), so it
-    waits until the import is over. It raises again ``AGAIN`` later where the first was
-    ignored (leaving the block turns the timer off)."""
+    waits until the import is over. With ``again``, it raises again ``AGAIN`` later where the
+    first was ignored (leaving the block turns the timer off)."""
     def expire(_signal, frame):
         if _importing(frame):
             signal.setitimer(signal.ITIMER_REAL, 0.005)
             return
         then()
-        signal.setitimer(signal.ITIMER_REAL, AGAIN)
+        if again:
+            signal.setitimer(signal.ITIMER_REAL, AGAIN)
         raise error()
     return expire
 
@@ -209,7 +213,7 @@ def budget(seconds: float):
         return
     start = time.monotonic()
     try:
-        with _armed(seconds, _raising(OverBudget)):
+        with _armed(seconds, _raising(OverBudget, again=True)):
             yield
     finally:
         if outer:
