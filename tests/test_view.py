@@ -18,7 +18,7 @@ from symreg.worlds.generate import generate
 from symreg.model import Environment
 from symreg.language.parser import load
 from symreg.language.printer import to_srg
-from symreg.strategy import read, save
+from symreg.strategy import Controller, read, save
 from symreg.outputs.view import page_data, write_page
 from worlds import BINDING, TRAP, TWO_DOORS, WAREHOUSE
 
@@ -275,9 +275,9 @@ def test_marks_keep_their_size_on_the_screen_as_the_map_is_zoomed(browser, tmp_p
     page.close()
 
 
-@pytest.mark.parametrize("nodes,tests", [(7, 40), (7, 0), (12, 0)])
+@pytest.mark.parametrize("nodes,tests,table", [(6, 100, True), (7, 0, False), (12, 0, False)])
 def test_a_strategy_ending_in_the_rule_plays_as_simulate_at_any_size(browser, tmp_path, nodes,
-                                                                     tests):
+                                                                     tests, table):
     """An anytime answer: a table near the start and the exploration rule after it (or the
     rule alone). The page holds the table and plays the rule itself, so it is not bounded by
     the rule's plays: in sampled worlds it agrees with `simulate --strategy`, and it offers
@@ -294,12 +294,23 @@ def test_a_strategy_ending_in_the_rule_plays_as_simulate_at_any_size(browser, tm
     page_path = tmp_path / "page.html"
     data = write_page(spec, read(strategy), page_path)
     assert data["witness"] is None and data["rule"] is not None
-    assert any(v[1] == -4 for v in data["tree"]["vertices"])     # view.py: RULE
+    vertices = data["tree"]["vertices"]
+    assert any(v[1] == -4 for v in vertices)                    # view.py: RULE
+    assert any(v[1] >= 0 for v in vertices) == table            # the table's moves before it
     page = Page(browser, page_path)
     rng = random.Random(nodes + tests)
     for _ in range(8):
         values = tuple(rng.choice((0, 1, 1)) for _ in spec.world.facts)
         page.set_world(spec, values)
         check(page, spec, strategy, values)
+    # the page's rule against the file's at any vertex, not only those sampled plays reach
+    rule, regions = Controller(read(strategy)).rule, len(spec.world.regions)
+    for q in {v[2] for v in vertices if v[1] == -4}:
+        for _ in range(40):
+            known = [rng.choice((None, None, 0, 1)) for _ in spec.world.facts]
+            x = rng.randrange(regions)
+            want = rule.choose(x, q, sum(1 << i for i, k in enumerate(known) if k is not None),
+                               sum(1 << i for i, k in enumerate(known) if k == 1))
+            assert page.page.evaluate("([x, q, k]) => ruleMove(x, q, k)", [x, q, known]) == want
     assert page.errors == []
     page.close()
