@@ -268,7 +268,7 @@ def _row(spec: Spec, eng: Solver, solution: Solution, choose, limit: int, seed: 
              play_in(world, dfa, choose, e.values, e.name, eng.best_response_cost(e.values))
              for e in world.environments]
     if (solution.expected is None or solution.expected.value is None) and \
-            expected.applies(world) and not expected.unknown_chance(world):
+            expected.applies(world):      # (estimate says why where it cannot)
         solution = replace(solution, expected=expected.estimate(
             world, dfa, choose, SAMPLE_SHARE * budget, seed))
     runs = time.perf_counter() - start

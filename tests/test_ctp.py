@@ -429,6 +429,10 @@ def test_no_expected_cost_without_probabilities(cli, tmp_path):
     assert "expected_cost" not in out
     r = cli("solve", path, "--quiet")
     assert "expected cost not computed: door e1 has no probability" in r.out
+    # nor when it is estimated (an anytime solve stopped short of memory estimates it)
+    spec = load(path)
+    assert estimate(spec.world, spec.automaton, lambda v: None, 0.0).reason == \
+        "door e1 has no probability"
 
 
 def test_compare_sets_the_expected_costs_side_by_side(cli, tmp_path):

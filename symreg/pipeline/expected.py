@@ -112,8 +112,12 @@ def estimate(world: World, dfa, choose, seconds: float, seed: int = 0,
     """The expected cost estimated where the walk is too large: the mean cost of the
     strategy's runs in worlds drawn with the doors' probabilities (seeded), with the half-width
     of its 95 % interval; at least ``runs[0]`` runs, then until ``seconds`` (from ``start``)
-    are over, at most ``runs[1]``. A run that does not end as it must makes it None."""
+    are over, at most ``runs[1]``. None with the reason where a door or a pattern has no
+    probability, or a run does not end as it must."""
     start = time.perf_counter() if start is None else start
+    missing = unknown_chance(world)
+    if missing:
+        return ExpectedCost(None, missing)
     rng = random.Random(seed)
     p_closed = [d.p_closed for d in world.doors]
     costs: list[int] = []
